@@ -1,0 +1,20 @@
+set(presets_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_presets.cpp)
+file(GLOB preset_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/deploy/configs/*.textproto)
+add_custom_command(
+  OUTPUT ${presets_cpp}
+  COMMAND ${CMAKE_COMMAND} -DPRESET_DIR=${PROJECT_SOURCE_DIR}/deploy/configs -DOUTPUT=${presets_cpp}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_presets.cmake
+  DEPENDS ${preset_sources} ${PROJECT_SOURCE_DIR}/cmake/embed_presets.cmake
+  COMMENT "Embedding deploy/configs presets")
+
+add_library(longjump_common STATIC
+  config.cpp
+  envelope.cpp
+  genome.cpp
+  logging.cpp
+  problem_info.cpp
+  ${presets_cpp})
+target_include_directories(longjump_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(longjump_common PUBLIC longjump_proto cppzmq spdlog::spdlog PkgConfig::SODIUM
+  Threads::Threads)
+longjump_target_warnings(longjump_common)

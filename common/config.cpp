@@ -1,0 +1,322 @@
+#include "common/config.hpp"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+#include <google/protobuf/util/message_differencer.h>
+#include <sodium.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "common/genome.hpp"
+#include "common/presets.hpp"
+
+namespace longjump {
+namespace {
+
+namespace pb = google::protobuf;
+
+class CollectFirstError : public pb::io::ErrorCollector {
+ public:
+  void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
+    if (first_.empty()) {
+      first_ = "line " + std::to_string(line + 1) + ", column " + std::to_string(column + 1) +
+               ": " + message;
+    }
+  }
+  const std::string& first() const { return first_; }
+
+ private:
+  std::string first_;
+};
+
+[[noreturn]] void fail(const std::string& field, const std::string& value,
+                       const std::string& allowed) {
+  throw ConfigError(field + " = " + value + " is not allowed (allowed: " + allowed + ")");
+}
+
+std::string format_double(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+template <typename T>
+void check_range(const std::string& field, T value, T lo, T hi) {
+  if (!(value >= lo && value <= hi)) {
+    if constexpr (std::is_floating_point_v<T>) {
+      fail(field, format_double(static_cast<double>(value)),
+           format_double(static_cast<double>(lo)) + " to " + format_double(static_cast<double>(hi)));
+    } else {
+      fail(field, std::to_string(value), std::to_string(lo) + " to " + std::to_string(hi));
+    }
+  }
+}
+
+bool is_benchmark(v1::Problem p) { return p != v1::LONGJUMP && p != v1::PROBLEM_UNSPECIFIED; }
+
+std::size_t benchmark_objective_count(v1::Problem p) { return p == v1::DTLZ2 ? 3 : 2; }
+
+const std::map<std::string, v1::Problem>& problem_names() {
+  static const std::map<std::string, v1::Problem> names = {
+      {"longjump", v1::LONGJUMP}, {"zdt1", v1::ZDT1}, {"zdt2", v1::ZDT2}, {"zdt3", v1::ZDT3},
+      {"zdt4", v1::ZDT4},         {"zdt6", v1::ZDT6}, {"dtlz2", v1::DTLZ2}};
+  return names;
+}
+
+std::string joined_problem_names() {
+  std::string all;
+  for (const auto& [name, _] : problem_names()) all += (all.empty() ? "" : ", ") + name;
+  return all;
+}
+
+std::string objective_name(v1::Objective o) {
+  switch (o) {
+    case v1::DISTANCE: return "distance";
+    case v1::EFFORT: return "effort";
+    case v1::JOINT_LOAD: return "joint_load";
+    default: return "unspecified";
+  }
+}
+
+std::string objective_list_text(const RunConfig& c) {
+  std::string text;
+  for (int i = 0; i < c.objectives_size(); ++i) {
+    text += (i ? "," : "") + objective_name(c.objectives(i));
+  }
+  return text;
+}
+
+constexpr std::uint32_t kMaxPopulation = 100000;
+constexpr std::uint32_t kMaxGenerations = 1000000;
+constexpr std::uint32_t kMaxBitsPerGene = 32;
+constexpr std::uint32_t kMaxBenchmarkDelayMs = 3600000;
+
+void fill_service_defaults(v1::ServiceConfig& s) {
+  if (!s.has_heartbeat_interval_s()) s.set_heartbeat_interval_s(1.0);
+  if (!s.has_heartbeat_liveness()) s.set_heartbeat_liveness(3);
+  if (!s.has_task_lease_s()) s.set_task_lease_s(600.0);
+  if (!s.has_tasks_per_slot()) s.set_tasks_per_slot(2);
+  if (!s.has_checkpoints_kept()) s.set_checkpoints_kept(3);
+  check_range("service.heartbeat_interval_s", s.heartbeat_interval_s(), 0.01, 60.0);
+  check_range<std::uint32_t>("service.heartbeat_liveness", s.heartbeat_liveness(), 1, 100);
+  check_range("service.task_lease_s", s.task_lease_s(), 0.01, 86400.0);
+  check_range<std::uint32_t>("service.tasks_per_slot", s.tasks_per_slot(), 1, 64);
+  check_range<std::uint32_t>("service.checkpoints_kept", s.checkpoints_kept(), 1, 1000);
+}
+
+// Parses a mutation rate "1/L" or a decimal in [0, 1]; returns NaN for "1/L".
+double parse_mutation_rate(const std::string& text) {
+  if (text == "1/L") return std::nan("");
+  double value = 0;
+  const auto* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end || !(value >= 0.0 && value <= 1.0)) {
+    fail("mutation_rate", "\"" + text + "\"", "a number from 0 to 1, or 1/L");
+  }
+  return value;
+}
+
+}  // namespace
+
+RunConfig parse_textproto(std::string_view text, std::string_view source) {
+  RunConfig config;
+  pb::TextFormat::Parser parser;
+  CollectFirstError errors;
+  parser.RecordErrorsTo(&errors);
+  if (!parser.ParseFromString(std::string(text), &config)) {
+    throw ConfigError(std::string(source) + ": " + errors.first());
+  }
+  return config;
+}
+
+std::string to_textproto(const RunConfig& config) {
+  std::string text;
+  pb::TextFormat::Printer printer;
+  printer.PrintToString(config, &text);
+  return text;
+}
+
+void overlay(RunConfig& base, const RunConfig& layer) {
+  // MergeFrom appends repeated fields; a layer that sets a list means to replace it.
+  if (layer.objectives_size() > 0) base.clear_objectives();
+  if (layer.hypervolume_reference_size() > 0) base.clear_hypervolume_reference();
+  base.MergeFrom(layer);
+}
+
+std::vector<std::string> preset_names() {
+  std::vector<std::string> names;
+  for (const auto& preset : embedded_presets()) names.emplace_back(preset.name);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+RunConfig load_preset(std::string_view name) {
+  for (const auto& preset : embedded_presets()) {
+    if (preset.name == name) return parse_textproto(preset.text, "preset " + std::string(name));
+  }
+  std::string known;
+  for (const auto& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
+  fail("preset", "\"" + std::string(name) + "\"", known);
+}
+
+std::string default_preset_for(const RunConfig& file_and_flags) {
+  if (file_and_flags.has_problem() && is_benchmark(file_and_flags.problem())) {
+    return problem_name(file_and_flags.problem());
+  }
+  return "paper-case1";
+}
+
+RunConfig make_effective(const RunConfig& layered) {
+  RunConfig c = layered;
+  if (!c.has_problem() || c.problem() == v1::PROBLEM_UNSPECIFIED) {
+    fail("problem", "unset", joined_problem_names());
+  }
+  const bool benchmark = is_benchmark(c.problem());
+  const std::string problem = problem_name(c.problem());
+
+  if (benchmark) {
+    if (c.objectives_size() > 0) {
+      fail("objectives", objective_list_text(c),
+           "none for problem " + problem + ", whose objectives are fixed; objectives apply to "
+           "problem longjump");
+    }
+    if (c.has_sand()) fail("sand", "set", "no sand section for problem " + problem);
+  } else {
+    if (c.objectives_size() == 0) {
+      c.add_objectives(v1::DISTANCE);
+      c.add_objectives(v1::EFFORT);
+    }
+    const bool two = c.objectives_size() == 2 && c.objectives(0) == v1::DISTANCE &&
+                     c.objectives(1) == v1::EFFORT;
+    const bool three = c.objectives_size() == 3 && c.objectives(0) == v1::DISTANCE &&
+                       c.objectives(1) == v1::EFFORT && c.objectives(2) == v1::JOINT_LOAD;
+    if (!two && !three) {
+      fail("objectives", objective_list_text(c), "distance,effort or distance,effort,joint_load");
+    }
+    if (c.has_benchmark_delay_ms() && c.benchmark_delay_ms() != 0) {
+      fail("benchmark_delay_ms", std::to_string(c.benchmark_delay_ms()),
+           "0 for problem longjump (the delay stands in for a simulation)");
+    }
+    auto* sand = c.mutable_sand();
+    if (!sand->has_mode()) sand->set_mode(v1::FLOATING);
+    if (sand->mode() == v1::SAND_MODE_UNSPECIFIED) fail("sand.mode", "unspecified", "FLOATING, FULL, NONE");
+  }
+
+  if (!c.has_population()) c.set_population(30);
+  check_range<std::uint32_t>("population", c.population(), 1, kMaxPopulation);
+  if (!c.has_archive_size()) c.set_archive_size(c.population());
+  check_range<std::uint32_t>("archive_size", c.archive_size(), 1, kMaxPopulation);
+  if (!c.has_generations()) c.set_generations(200);
+  check_range<std::uint32_t>("generations", c.generations(), 1, kMaxGenerations);
+  if (!c.has_seed()) c.set_seed(1);
+  if (!c.has_crossover_rate()) c.set_crossover_rate(1.0);
+  check_range("crossover_rate", c.crossover_rate(), 0.0, 1.0);
+  if (!c.has_mutation_rate()) c.set_mutation_rate("0.02");
+  parse_mutation_rate(c.mutation_rate());
+  if (!c.has_bits_per_gene()) c.set_bits_per_gene(10);
+  check_range<std::uint32_t>("bits_per_gene", c.bits_per_gene(), 1, kMaxBitsPerGene);
+  if (!c.has_benchmark_delay_ms()) c.set_benchmark_delay_ms(0);
+  check_range<std::uint32_t>("benchmark_delay_ms", c.benchmark_delay_ms(), 0, kMaxBenchmarkDelayMs);
+  if (!c.has_density_k()) c.set_density_k(0);
+  check_range<std::uint32_t>("density_k", c.density_k(), 0,
+                             c.population() + c.archive_size() - 1);
+
+  const std::size_t n_objectives =
+      benchmark ? benchmark_objective_count(c.problem()) : static_cast<std::size_t>(c.objectives_size());
+  if (c.hypervolume_reference_size() == 0 && benchmark) {
+    for (std::size_t i = 0; i < n_objectives; ++i) c.add_hypervolume_reference(1.1);
+  }
+  if (c.hypervolume_reference_size() != 0 &&
+      static_cast<std::size_t>(c.hypervolume_reference_size()) != n_objectives) {
+    fail("hypervolume_reference", std::to_string(c.hypervolume_reference_size()) + " values",
+         std::to_string(n_objectives) + " values, one per objective of problem " + problem);
+  }
+  for (int i = 0; i < c.hypervolume_reference_size(); ++i) {
+    if (!std::isfinite(c.hypervolume_reference(i))) {
+      fail("hypervolume_reference[" + std::to_string(i) + "]",
+           format_double(c.hypervolume_reference(i)), "a finite number");
+    }
+  }
+  fill_service_defaults(*c.mutable_service());
+  return c;
+}
+
+std::string config_hash(const RunConfig& effective) {
+  RunConfig canonical = effective;
+  canonical.clear_service();
+  canonical.clear_benchmark_delay_ms();
+  std::string bytes;
+  {
+    pb::io::StringOutputStream stream(&bytes);
+    pb::io::CodedOutputStream coded(&stream);
+    coded.SetSerializationDeterministic(true);
+    canonical.SerializeToCodedStream(&coded);
+  }
+  unsigned char digest[32];
+  crypto_generichash(digest, sizeof digest, reinterpret_cast<const unsigned char*>(bytes.data()),
+                     bytes.size(), nullptr, 0);
+  return to_hex(std::string_view(reinterpret_cast<const char*>(digest), sizeof digest));
+}
+
+std::string result_differences(const RunConfig& stored, const RunConfig& requested) {
+  pb::util::MessageDifferencer differ;
+  const auto* d = RunConfig::descriptor();
+  for (const char* ignored : {"service", "benchmark_delay_ms", "generations"}) {
+    differ.IgnoreField(d->FindFieldByName(ignored));
+  }
+  std::string report;
+  differ.ReportDifferencesToString(&report);
+  differ.Compare(stored, requested);
+  return report;
+}
+
+double mutation_rate_value(const RunConfig& effective, std::size_t genome_bits) {
+  const double rate = parse_mutation_rate(effective.mutation_rate());
+  return std::isnan(rate) ? 1.0 / static_cast<double>(genome_bits) : rate;
+}
+
+std::string problem_name(v1::Problem problem) {
+  for (const auto& [name, p] : problem_names()) {
+    if (p == problem) return name;
+  }
+  return "unspecified";
+}
+
+v1::Problem parse_problem_name(std::string_view name) {
+  std::string lower(name);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  const auto it = problem_names().find(lower);
+  if (it == problem_names().end()) fail("problem", "\"" + std::string(name) + "\"", joined_problem_names());
+  return it->second;
+}
+
+std::vector<v1::Objective> parse_objective_list(std::string_view list) {
+  std::vector<v1::Objective> objectives;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    const std::string_view item = list.substr(start, comma - start);
+    if (item == "distance") objectives.push_back(v1::DISTANCE);
+    else if (item == "effort") objectives.push_back(v1::EFFORT);
+    else if (item == "joint_load") objectives.push_back(v1::JOINT_LOAD);
+    else fail("objectives", "\"" + std::string(list) + "\" (item \"" + std::string(item) + "\")",
+              "a comma-separated list of distance, effort, joint_load");
+    start = comma + 1;
+  }
+  return objectives;
+}
+
+v1::SandMode parse_sand_mode(std::string_view mode) {
+  if (mode == "floating") return v1::FLOATING;
+  if (mode == "full") return v1::FULL;
+  if (mode == "none") return v1::NONE;
+  fail("sand.mode", "\"" + std::string(mode) + "\"", "floating, full, none");
+}
+
+}  // namespace longjump

@@ -1,0 +1,65 @@
+#include "common/problem_info.hpp"
+
+namespace longjump {
+namespace {
+
+// The paper's genome: 19 muscles, each with 7 control points at t = 0, 0.2, ..., 1.2 s.
+constexpr std::size_t kLongjumpMuscles = 19;
+constexpr std::size_t kLongjumpControlPoints = 7;
+
+std::size_t benchmark_genes(v1::Problem p) {
+  switch (p) {
+    case v1::ZDT1:
+    case v1::ZDT2:
+    case v1::ZDT3: return 30;
+    case v1::ZDT4:
+    case v1::ZDT6: return 10;
+    case v1::DTLZ2: return 12;
+    default: return 0;
+  }
+}
+
+}  // namespace
+
+ProblemInfo problem_info(const RunConfig& effective) {
+  ProblemInfo info;
+  info.layout.bits_per_gene = effective.bits_per_gene();
+  if (effective.problem() == v1::LONGJUMP) {
+    info.layout.genes = kLongjumpMuscles * kLongjumpControlPoints;
+    for (const int o : effective.objectives()) {
+      switch (o) {
+        case v1::DISTANCE:
+          info.objective_columns.emplace_back("distance_m");
+          info.maximise.push_back(true);
+          break;
+        case v1::EFFORT:
+          info.objective_columns.emplace_back("effort");
+          info.maximise.push_back(false);
+          break;
+        case v1::JOINT_LOAD:
+          info.objective_columns.emplace_back("joint_load_N");
+          info.maximise.push_back(false);
+          break;
+        default: break;
+      }
+    }
+    return info;
+  }
+  info.layout.genes = benchmark_genes(effective.problem());
+  const std::size_t n = effective.problem() == v1::DTLZ2 ? 3 : 2;
+  for (std::size_t i = 1; i <= n; ++i) {
+    info.objective_columns.push_back("f" + std::to_string(i));
+    info.maximise.push_back(false);
+  }
+  return info;
+}
+
+std::vector<double> to_minimised(const ProblemInfo& info, const std::vector<double>& objectives) {
+  std::vector<double> minimised(objectives);
+  for (std::size_t i = 0; i < minimised.size() && i < info.maximise.size(); ++i) {
+    if (info.maximise[i]) minimised[i] = -minimised[i];
+  }
+  return minimised;
+}
+
+}  // namespace longjump

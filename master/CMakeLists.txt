@@ -1,0 +1,25 @@
+# SPEA2 alone: pure, no I/O, tested on its own.
+add_library(longjump_spea2 STATIC
+  spea2/spea2.cpp
+  spea2/hypervolume.cpp)
+target_include_directories(longjump_spea2 PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(longjump_spea2 PUBLIC longjump_common)
+longjump_target_warnings(longjump_spea2)
+
+# The master service: scheduler, sockets, local workers, checkpoints, outputs, the run driver.
+add_library(longjump_master STATIC
+  checkpoint_store.cpp
+  local_workers.cpp
+  master_service.cpp
+  outputs.cpp
+  run_driver.cpp
+  scheduler.cpp)
+target_include_directories(longjump_master PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(longjump_master PUBLIC longjump_spea2 longjump_common)
+longjump_target_warnings(longjump_master)
+
+add_executable(longjump-master main.cpp)
+target_link_libraries(longjump-master PRIVATE longjump_master CLI11::CLI11)
+longjump_target_warnings(longjump-master)
+# The embedded mode spawns the worker from the same bin/ directory.
+add_dependencies(longjump-master longjump-worker)

@@ -1,0 +1,171 @@
+#include "master/checkpoint_store.hpp"
+
+#include <fcntl.h>
+#include <sodium.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace longjump {
+namespace {
+
+constexpr std::string_view kMagic = "LJCKPT1\n";
+constexpr std::size_t kHeaderBytes = 8 + 8 + 32;
+constexpr std::string_view kPrefix = "gen-";
+constexpr std::string_view kSuffix = ".ckpt";
+
+std::array<unsigned char, 32> digest_of(std::string_view payload) {
+  std::array<unsigned char, 32> digest{};
+  crypto_generichash(digest.data(), digest.size(),
+                     reinterpret_cast<const unsigned char*>(payload.data()), payload.size(), nullptr,
+                     0);
+  return digest;
+}
+
+[[noreturn]] void fail_errno(const std::string& what, const std::filesystem::path& path) {
+  throw CheckpointError(what + " " + path.string() + ": " + std::strerror(errno));
+}
+
+void fsync_path(const std::filesystem::path& path, int flags) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0) fail_errno("cannot open", path);
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    fail_errno("cannot fsync", path);
+  }
+  ::close(fd);
+}
+
+std::string generation_file_name(unsigned generation) {
+  std::ostringstream name;
+  name << kPrefix;
+  name.width(6);
+  name.fill('0');
+  name << generation << kSuffix;
+  return name.str();
+}
+
+}  // namespace
+
+std::string encode_checkpoint(const v1::Checkpoint& checkpoint) {
+  std::string payload;
+  if (!checkpoint.SerializeToString(&payload)) throw CheckpointError("cannot serialise checkpoint");
+  std::string bytes(kMagic);
+  std::uint64_t length = payload.size();
+  for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<char>((length >> (8 * i)) & 0xFF));
+  const auto digest = digest_of(payload);
+  bytes.append(reinterpret_cast<const char*>(digest.data()), digest.size());
+  bytes += payload;
+  return bytes;
+}
+
+v1::Checkpoint decode_checkpoint(std::string_view bytes) {
+  if (bytes.size() < kHeaderBytes) {
+    throw CheckpointError("truncated: " + std::to_string(bytes.size()) +
+                          " bytes, shorter than the 48-byte header");
+  }
+  if (bytes.substr(0, kMagic.size()) != kMagic) throw CheckpointError("not a longjump checkpoint (bad magic)");
+  std::uint64_t length = 0;
+  for (int i = 0; i < 8; ++i) {
+    length |= std::uint64_t{static_cast<unsigned char>(bytes[8 + static_cast<std::size_t>(i)])} << (8 * i);
+  }
+  const std::string_view payload = bytes.substr(kHeaderBytes);
+  if (payload.size() != length) {
+    throw CheckpointError("length mismatch: header says " + std::to_string(length) +
+                          " payload bytes, file has " + std::to_string(payload.size()));
+  }
+  const auto digest = digest_of(payload);
+  if (std::memcmp(digest.data(), bytes.data() + 16, digest.size()) != 0) {
+    throw CheckpointError("checksum mismatch: the file is corrupt");
+  }
+  v1::Checkpoint checkpoint;
+  if (!checkpoint.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+    throw CheckpointError("checksum matches but the payload is not a Checkpoint message");
+  }
+  if (checkpoint.completed_generations() == 0) {
+    throw CheckpointError("checkpoint records no completed generation");
+  }
+  return checkpoint;
+}
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
+  const auto dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  const auto tmp = dir / ("." + path.filename().string() + ".tmp");
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail_errno("cannot create", tmp);
+  std::size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      ::close(fd);
+      fail_errno("cannot write", tmp);
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    fail_errno("cannot fsync", tmp);
+  }
+  ::close(fd);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) fail_errno("cannot rename into", path);
+  fsync_path(dir, O_RDONLY | O_DIRECTORY);
+}
+
+CheckpointStore::CheckpointStore(std::filesystem::path directory, unsigned keep)
+    : directory_(std::move(directory)), keep_(std::max(1u, keep)) {}
+
+std::vector<std::filesystem::path> CheckpointStore::files() const {
+  std::vector<std::filesystem::path> found;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(directory_, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > kPrefix.size() + kSuffix.size() && name.starts_with(kPrefix) &&
+        name.ends_with(kSuffix)) {
+      found.push_back(entry.path());
+    }
+  }
+  // Zero-padded names sort by generation.
+  std::sort(found.begin(), found.end(), std::greater<>());
+  return found;
+}
+
+void CheckpointStore::write(const v1::Checkpoint& checkpoint) {
+  std::filesystem::create_directories(directory_);
+  write_file_atomically(directory_ / generation_file_name(checkpoint.completed_generations()),
+                        encode_checkpoint(checkpoint));
+  const auto all = files();
+  for (std::size_t i = keep_; i < all.size(); ++i) {
+    std::error_code ec;
+    std::filesystem::remove(all[i], ec);
+  }
+}
+
+std::optional<LoadedCheckpoint> CheckpointStore::load_newest() const {
+  const auto all = files();
+  if (all.empty()) return std::nullopt;
+  LoadedCheckpoint loaded;
+  for (const auto& path : all) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream content;
+    content << in.rdbuf();
+    try {
+      if (!in) throw CheckpointError("unreadable");
+      loaded.checkpoint = decode_checkpoint(content.str());
+      loaded.path = path;
+      return loaded;
+    } catch (const CheckpointError& e) {
+      loaded.warnings.push_back(path.string() + ": " + e.what());
+    }
+  }
+  std::string all_errors;
+  for (const auto& w : loaded.warnings) all_errors += "\n  " + w;
+  throw CheckpointError("no usable checkpoint in " + directory_.string() + ":" + all_errors);
+}
+
+}  // namespace longjump

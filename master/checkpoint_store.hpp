@@ -1,0 +1,63 @@
+// Checkpoints on disk: one file per completed generation in DIR/checkpoints/, written atomically
+// (temporary file, fsync, rename, fsync of the directory) with a BLAKE2b-256 checksum, the newest
+// `keep` kept (DESIGN.md §8).
+//
+// File format: "LJCKPT1\n" (8 bytes), payload length (8 bytes, little-endian), BLAKE2b-256 of the
+// payload (32 bytes), payload (a serialised longjump.v1.Checkpoint).
+//
+// Loading takes the newest file that decodes; a corrupt newer one is reported as a warning and
+// skipped. decode_checkpoint takes bytes and throws CheckpointError with the reason: it is the
+// target of tests/fuzz/fuzz_checkpoint.cpp.
+//
+// Must never: overwrite a good checkpoint with a partial one, or delete the only good one.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "longjump/v1/checkpoint.pb.h"
+
+namespace longjump {
+
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string encode_checkpoint(const v1::Checkpoint& checkpoint);
+v1::Checkpoint decode_checkpoint(std::string_view bytes);
+
+/// Writes `bytes` to `path` atomically: a crash leaves either the old file or the new one.
+void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
+
+struct LoadedCheckpoint {
+  v1::Checkpoint checkpoint;
+  std::filesystem::path path;
+  std::vector<std::string> warnings;  // corrupt newer files that were skipped
+};
+
+class CheckpointStore {
+ public:
+  CheckpointStore(std::filesystem::path directory, unsigned keep);
+
+  /// Writes the checkpoint of `checkpoint.completed_generations()`, replacing one of the same
+  /// generation, then removes all but the newest `keep` files.
+  void write(const v1::Checkpoint& checkpoint);
+
+  /// The newest checkpoint that decodes. nullopt if there are no checkpoint files at all; throws
+  /// CheckpointError (listing every file and why it failed) if there are files but none is good.
+  std::optional<LoadedCheckpoint> load_newest() const;
+
+  /// Checkpoint files, newest first.
+  std::vector<std::filesystem::path> files() const;
+
+ private:
+  std::filesystem::path directory_;
+  unsigned keep_;
+};
+
+}  // namespace longjump

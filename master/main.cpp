@@ -1,0 +1,170 @@
+// longjump-master: runs an optimisation (DESIGN.md §2).
+//   longjump-master [--config FILE] [--preset NAME] [--problem P] [--population N] ... [--out DIR]
+//                   [--resume] [--local-workers N] [--bind ENDPOINT]
+// Flags override the config file, which overrides the preset. Every flag that sets a config field
+// has the field's name. Bad input is refused before anything runs or is written.
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <cstdint>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <spdlog/spdlog.h>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "common/config.hpp"
+#include "common/logging.hpp"
+#include "master/checkpoint_store.hpp"
+#include "master/run_driver.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+void install_signal_handlers() {
+  struct sigaction action{};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+}
+
+std::string read_config_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw longjump::ConfigError("--config " + path + ": cannot be read (no such file, or no permission)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::uint32_t to_u32(const std::string& field, std::int64_t value) {
+  if (value < 0 || value > std::numeric_limits<std::uint32_t>::max()) {
+    throw longjump::ConfigError(field + " = " + std::to_string(value) +
+                                " is not allowed (allowed: 0 to 4294967295)");
+  }
+  return static_cast<std::uint32_t>(value);
+}
+
+// The config flags, each named after its field.
+struct ConfigFlags {
+  std::string problem, objectives, mutation_rate, sand;
+  std::int64_t population = 0, archive_size = 0, generations = 0, bits_per_gene = 0;
+  std::int64_t benchmark_delay_ms = 0, density_k = 0;
+  std::uint64_t seed = 0;
+  double crossover_rate = 0;
+  std::vector<double> hypervolume_reference;
+  std::map<std::string, CLI::Option*> options;
+
+  void add_to(CLI::App& app) {
+    options["problem"] = app.add_option("--problem", problem, "longjump, zdt1, zdt2, zdt3, zdt4, zdt6, dtlz2");
+    options["objectives"] = app.add_option("--objectives", objectives,
+                                           "longjump objectives: distance,effort[,joint_load]");
+    options["population"] = app.add_option("--population", population, "population size (1 to 100000)");
+    options["archive_size"] = app.add_option("--archive-size", archive_size, "archive size (default: population)");
+    options["generations"] = app.add_option("--generations", generations,
+                                            "evaluated populations, the initial one included");
+    options["seed"] = app.add_option("--seed", seed, "random seed of the run");
+    options["crossover_rate"] = app.add_option("--crossover-rate", crossover_rate,
+                                               "two-point crossover probability per pair, 0 to 1");
+    options["mutation_rate"] = app.add_option("--mutation-rate", mutation_rate,
+                                              "bit-flip probability per bit, 0 to 1, or 1/L");
+    options["bits_per_gene"] = app.add_option("--bits-per-gene", bits_per_gene, "bits per control value (1 to 32)");
+    options["benchmark_delay_ms"] = app.add_option("--benchmark-delay-ms", benchmark_delay_ms,
+                                                   "benchmark problems: extra sleep per evaluation, ms");
+    options["density_k"] = app.add_option("--density-k", density_k,
+                                          "SPEA2 density neighbour k; 0 = floor(sqrt(population + archive))");
+    options["hypervolume_reference"] = app.add_option("--hypervolume-reference", hypervolume_reference,
+                                                      "reference point, one value per objective")
+                                           ->delimiter(',');
+    options["sand"] = app.add_option("--sand", sand, "sand.mode: floating, full, none");
+  }
+  bool given(const std::string& field) const { return options.at(field)->count() > 0; }
+
+  longjump::RunConfig to_layer() const {
+    longjump::RunConfig c;
+    if (given("problem")) c.set_problem(longjump::parse_problem_name(problem));
+    if (given("objectives")) {
+      for (const auto o : longjump::parse_objective_list(objectives)) c.add_objectives(o);
+    }
+    if (given("population")) c.set_population(to_u32("population", population));
+    if (given("archive_size")) c.set_archive_size(to_u32("archive_size", archive_size));
+    if (given("generations")) c.set_generations(to_u32("generations", generations));
+    if (given("seed")) c.set_seed(seed);
+    if (given("crossover_rate")) c.set_crossover_rate(crossover_rate);
+    if (given("mutation_rate")) c.set_mutation_rate(mutation_rate);
+    if (given("bits_per_gene")) c.set_bits_per_gene(to_u32("bits_per_gene", bits_per_gene));
+    if (given("benchmark_delay_ms")) c.set_benchmark_delay_ms(to_u32("benchmark_delay_ms", benchmark_delay_ms));
+    if (given("density_k")) c.set_density_k(to_u32("density_k", density_k));
+    for (const double v : hypervolume_reference) c.add_hypervolume_reference(v);
+    if (given("sand")) c.mutable_sand()->set_mode(longjump::parse_sand_mode(sand));
+    return c;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"longjump-master: SPEA2 optimisation of the long-jump landing, served to workers"};
+  app.require_subcommand(0, 1);
+  std::string config_path, preset, out_dir, bind, log_level = "info";
+  bool resume = false;
+  unsigned local_workers = std::max(1u, std::thread::hardware_concurrency());
+  ConfigFlags flags;
+  app.add_option("--config", config_path, "config file (protobuf text format)");
+  app.add_option("--preset", preset,
+                 "preset to start from (default: the problem's own, else paper-case1)");
+  flags.add_to(app);
+  app.add_option("--out", out_dir, "output directory (default: results/<preset>-seed<S>)");
+  app.add_flag("--resume", resume, "continue the run in --out from its newest good checkpoint");
+  app.add_option("--local-workers", local_workers, "worker processes to spawn on this machine")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 4096));
+  app.add_option("--bind", bind,
+                 "endpoint to listen on (default tcp://127.0.0.1:* with local workers only)");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    longjump::setup_logging("master", log_level);
+    longjump::RunConfig file_layer;
+    if (!config_path.empty()) file_layer = longjump::parse_textproto(read_config_file(config_path), config_path);
+    const longjump::RunConfig flag_layer = flags.to_layer();
+    longjump::RunConfig problem_hint = file_layer;
+    longjump::overlay(problem_hint, flag_layer);
+    if (preset.empty()) preset = longjump::default_preset_for(problem_hint);
+    longjump::RunConfig layered = longjump::load_preset(preset);
+    longjump::overlay(layered, file_layer);
+    longjump::overlay(layered, flag_layer);
+    const longjump::RunConfig effective = longjump::make_effective(layered);
+
+    if (local_workers == 0 && bind.empty()) {
+      throw longjump::ConfigError(
+          "--local-workers 0 needs --bind ENDPOINT (e.g. tcp://0.0.0.0:5555) for remote workers");
+    }
+    longjump::RunOptions options;
+    options.out_dir = out_dir.empty() ? "results/" + preset + "-seed" + std::to_string(effective.seed())
+                                      : out_dir;
+    options.resume = resume;
+    options.local_workers = local_workers;
+    options.bind_endpoint = bind.empty() ? "tcp://127.0.0.1:*" : bind;
+    options.stop = &g_stop;
+    install_signal_handlers();
+    return longjump::run_optimisation(effective, options);
+  } catch (const longjump::ConfigError& e) {
+    std::cerr << "longjump-master: error: " << e.what() << "\n";
+  } catch (const longjump::RunError& e) {
+    std::cerr << "longjump-master: error: " << e.what() << "\n";
+  } catch (const longjump::CheckpointError& e) {
+    std::cerr << "longjump-master: error: " << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "longjump-master: error: " << e.what() << "\n";
+  }
+  return 2;
+}

@@ -1,0 +1,67 @@
+#include "master/outputs.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <numeric>
+
+#include "common/genome.hpp"
+#include "master/checkpoint_store.hpp"
+
+namespace longjump {
+
+std::string format_number(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[64];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
+}
+
+std::string archive_csv(const ProblemInfo& info, const std::vector<v1::Evaluation>& archive) {
+  std::vector<std::size_t> order(archive.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::vector<std::vector<double>> key(archive.size());
+  for (std::size_t i = 0; i < archive.size(); ++i) {
+    key[i] = to_minimised(info, {archive[i].objectives().begin(), archive[i].objectives().end()});
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (archive[a].valid() != archive[b].valid()) return archive[a].valid();
+    if (key[a] != key[b]) return key[a] < key[b];
+    return archive[a].genome() < archive[b].genome();
+  });
+  std::string csv = "rank";
+  for (const auto& column : info.objective_columns) csv += "," + column;
+  csv += ",fitness,genome\n";
+  std::size_t rank = 0;
+  for (const std::size_t i : order) {
+    const auto& member = archive[i];
+    csv += std::to_string(++rank);
+    for (std::size_t o = 0; o < info.objective_columns.size(); ++o) {
+      const bool has = member.valid() && static_cast<int>(o) < member.objectives_size();
+      csv += "," + (has ? format_number(member.objectives(static_cast<int>(o))) : "nan");
+    }
+    csv += "," + format_number(member.fitness()) + "," + to_hex(member.genome()) + "\n";
+  }
+  return csv;
+}
+
+std::string history_csv(const std::vector<v1::HistoryRow>& history) {
+  std::string csv = "generation,evaluations,cache_hits,failed,hypervolume,archive_size,elapsed_s\n";
+  for (const auto& row : history) {
+    csv += std::to_string(row.generation()) + "," + std::to_string(row.evaluations()) + "," +
+           std::to_string(row.cache_hits()) + "," + std::to_string(row.failed()) + "," +
+           format_number(row.hypervolume()) + "," + std::to_string(row.archive_size()) + "," +
+           format_number(std::round(row.elapsed_s() * 1000.0) / 1000.0) + "\n";
+  }
+  return csv;
+}
+
+void write_outputs(const std::filesystem::path& out_dir, const ProblemInfo& info,
+                   const std::vector<v1::Evaluation>& archive,
+                   const std::vector<v1::HistoryRow>& history) {
+  write_file_atomically(out_dir / "archive.csv", archive_csv(info, archive));
+  write_file_atomically(out_dir / "history.csv", history_csv(history));
+}
+
+}  // namespace longjump

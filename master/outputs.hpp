@@ -1,0 +1,31 @@
+// The run's result files (DESIGN.md §4): archive.csv and history.csv, written atomically so a
+// reader (or `report`) never sees half a file. Their bytes are a pure function of the run's
+// results: no timestamps, no host names; numbers in shortest round-trip form.
+//
+// Must never: hold run state (the driver passes everything in).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "common/problem_info.hpp"
+#include "longjump/v1/checkpoint.pb.h"
+
+namespace longjump {
+
+/// Shortest decimal text that reads back to the same double ("nan", "inf", "-inf" otherwise).
+std::string format_number(double value);
+
+/// archive.csv: one row per member sorted by objectives (as minimised, then genome); columns
+/// rank, the objective columns, fitness, genome (hex). Failed members last, objectives "nan".
+std::string archive_csv(const ProblemInfo& info, const std::vector<v1::Evaluation>& archive);
+
+/// history.csv: generation,evaluations,cache_hits,failed,hypervolume,archive_size,elapsed_s.
+std::string history_csv(const std::vector<v1::HistoryRow>& history);
+
+void write_outputs(const std::filesystem::path& out_dir, const ProblemInfo& info,
+                   const std::vector<v1::Evaluation>& archive,
+                   const std::vector<v1::HistoryRow>& history);
+
+}  // namespace longjump

@@ -1,0 +1,329 @@
+#include "master/run_driver.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "common/genome.hpp"
+#include "common/problem_info.hpp"
+#include "common/rng.hpp"
+#include "master/checkpoint_store.hpp"
+#include "master/local_workers.hpp"
+#include "master/master_service.hpp"
+#include "master/outputs.hpp"
+#include "master/spea2/hypervolume.hpp"
+#include "master/spea2/spea2.hpp"
+
+namespace longjump {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+
+std::string format_duration(double seconds) {
+  if (!(seconds >= 0) || seconds > 1e7) return "--:--:--";
+  const auto s = static_cast<long>(seconds + 0.5);
+  char text[32];
+  std::snprintf(text, sizeof text, "%02ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return text;
+}
+
+v1::Evaluation evaluation_of(const std::string& genome, const v1::Result& result) {
+  v1::Evaluation e;
+  e.set_genome(genome);
+  e.set_valid(result.status() == v1::OK);
+  if (e.valid()) *e.mutable_objectives() = result.objectives();
+  e.set_error(result.error());
+  return e;
+}
+
+// Everything a run carries from one generation to the next; exactly what a checkpoint holds.
+struct RunState {
+  unsigned completed = 0;
+  std::vector<v1::Evaluation> archive;
+  std::vector<v1::HistoryRow> history;
+  std::map<std::string, v1::Evaluation> cache;        // genome -> evaluation
+  std::map<std::string, v1::Evaluation> in_progress;  // results of an interrupted generation
+};
+
+v1::Checkpoint to_checkpoint(const RunConfig& config, const std::string& hash, const RunState& s) {
+  v1::Checkpoint c;
+  *c.mutable_config() = config;
+  c.set_config_hash(hash);
+  c.set_completed_generations(s.completed);
+  for (const auto& e : s.archive) *c.add_archive() = e;
+  for (const auto& h : s.history) *c.add_history() = h;
+  for (const auto& [_, e] : s.cache) *c.add_cache() = e;
+  for (const auto& [_, e] : s.in_progress) *c.add_in_progress() = e;
+  return c;
+}
+
+RunState from_checkpoint(const v1::Checkpoint& c) {
+  RunState s;
+  s.completed = c.completed_generations();
+  s.archive.assign(c.archive().begin(), c.archive().end());
+  s.history.assign(c.history().begin(), c.history().end());
+  for (const auto& e : c.cache()) s.cache[e.genome()] = e;
+  for (const auto& e : c.in_progress()) s.in_progress[e.genome()] = e;
+  return s;
+}
+
+class Run {
+ public:
+  Run(const RunConfig& effective, const RunOptions& options)
+      : config_(effective),
+        options_(options),
+        hash_(config_hash(effective)),
+        info_(problem_info(effective)),
+        store_(options.out_dir / "checkpoints", effective.service().checkpoints_kept()) {}
+
+  int execute() {
+    prepare_directory();
+    MasterService service(options_.bind_endpoint, config_.service());
+    service.serve_config(hash_, config_);
+    spdlog::info("master listening on {}", service.endpoint());
+    std::unique_ptr<LocalWorkerPool> pool;
+    if (options_.local_workers > 0) {
+      std::vector<std::string> args = {"--slots", std::to_string(options_.worker_slots)};
+      pool = std::make_unique<LocalWorkerPool>(sibling_worker_binary(), service.endpoint(),
+                                               options_.local_workers, args);
+    }
+    const auto started = Clock::now();
+    const double elapsed_before = state_.history.empty() ? 0.0 : state_.history.back().elapsed_s();
+    const auto elapsed = [&] {
+      return elapsed_before + std::chrono::duration<double>(Clock::now() - started).count();
+    };
+
+    while (state_.completed < config_.generations()) {
+      if (!run_generation(service, pool.get(), elapsed)) {
+        store_.write(to_checkpoint(config_, hash_, state_));
+        service.shutdown_workers("master interrupted");
+        if (pool) pool->stop(std::chrono::milliseconds(3000));
+        std::printf("interrupted after %u of %u generations; %zu results of generation %u kept.\n"
+                    "resume with: longjump-master --out %s --resume\n",
+                    state_.completed, config_.generations(), state_.in_progress.size(),
+                    state_.completed + 1, options_.out_dir.c_str());
+        std::fflush(stdout);
+        return 0;
+      }
+    }
+    write_outputs(options_.out_dir, info_, state_.archive, state_.history);
+    service.shutdown_workers("run complete");
+    if (pool) pool->stop(std::chrono::milliseconds(3000));
+    std::printf("done: %u generations, %llu evaluations.\nresults: %s\n  archive: %s\n  history: %s\n",
+                config_.generations(),
+                static_cast<unsigned long long>(state_.history.back().evaluations()),
+                options_.out_dir.c_str(), (options_.out_dir / "archive.csv").c_str(),
+                (options_.out_dir / "history.csv").c_str());
+    std::fflush(stdout);
+    return 0;
+  }
+
+ private:
+  void prepare_directory() {
+    if (options_.resume) {
+      auto loaded = store_.load_newest();
+      if (!loaded) {
+        throw RunError("--resume: no checkpoint in " + (options_.out_dir / "checkpoints").string() +
+                       " (start the run without --resume)");
+      }
+      for (const auto& w : loaded->warnings) spdlog::warn("skipped corrupt checkpoint {}", w);
+      const std::string differences = result_differences(loaded->checkpoint.config(), config_);
+      if (!differences.empty()) {
+        throw RunError("--resume: the config differs from the checkpointed run in fields that "
+                       "change results:\n" + differences +
+                       "use the same config (see " + (options_.out_dir / "config.textproto").string() +
+                       ") or another --out");
+      }
+      if (loaded->checkpoint.completed_generations() > config_.generations()) {
+        throw RunError("--resume: generations = " + std::to_string(config_.generations()) +
+                       " is less than the " +
+                       std::to_string(loaded->checkpoint.completed_generations()) +
+                       " generations already completed");
+      }
+      state_ = from_checkpoint(loaded->checkpoint);
+      spdlog::info("resuming from {} ({} of {} generations done)", loaded->path.string(),
+                   state_.completed, config_.generations());
+    } else if (!store_.files().empty() || fs::exists(options_.out_dir / "archive.csv")) {
+      throw RunError(options_.out_dir.string() +
+                     " already holds a run; pass --resume to continue it, or choose another --out");
+    }
+    fs::create_directories(options_.out_dir / "checkpoints");
+    write_file_atomically(options_.out_dir / "config.textproto", to_textproto(config_));
+  }
+
+  std::vector<Bits> next_population() const {
+    Rng rng(config_.seed(), state_.completed);
+    if (state_.completed == 0) {
+      return spea2::random_population(config_.population(), info_.layout.total_bits(), rng);
+    }
+    std::vector<Bits> parents;
+    std::vector<double> fitness;
+    for (const auto& member : state_.archive) {
+      parents.push_back(unpack_bits(member.genome(), info_.layout.total_bits()));
+      fitness.push_back(member.fitness());
+    }
+    spea2::VariationSettings variation;
+    variation.crossover_rate = config_.crossover_rate();
+    variation.mutation_rate = mutation_rate_value(config_, info_.layout.total_bits());
+    return spea2::make_offspring(parents, fitness, config_.population(), variation, rng);
+  }
+
+  // Returns false when interrupted (the partial results are then in state_.in_progress).
+  template <typename Elapsed>
+  bool run_generation(MasterService& service, LocalWorkerPool* pool, const Elapsed& elapsed) {
+    const auto generation_start = Clock::now();
+    const std::vector<Bits> population = next_population();
+    std::vector<std::string> genomes;
+    for (const auto& bits : population) genomes.push_back(pack_bits(bits));
+
+    // Each distinct genome is evaluated once: from the cache, from an interrupted attempt at this
+    // generation, or by the workers.
+    std::vector<std::optional<v1::Evaluation>> evaluated(genomes.size());
+    std::map<std::string, std::size_t> first_index;
+    std::vector<std::string> to_dispatch;
+    std::vector<std::size_t> dispatch_index;
+    std::uint64_t hits = 0;
+    std::uint64_t reused = 0;
+    for (std::size_t i = 0; i < genomes.size(); ++i) {
+      if (const auto c = state_.cache.find(genomes[i]); c != state_.cache.end()) {
+        evaluated[i] = c->second;
+        ++hits;
+      } else if (first_index.count(genomes[i]) != 0) {
+        ++hits;  // a duplicate within this generation; filled in below
+      } else {
+        first_index[genomes[i]] = i;
+        if (const auto p = state_.in_progress.find(genomes[i]); p != state_.in_progress.end()) {
+          evaluated[i] = p->second;
+          ++reused;
+        } else {
+          to_dispatch.push_back(genomes[i]);
+          dispatch_index.push_back(i);
+        }
+      }
+    }
+
+    BatchHooks hooks;
+    hooks.should_stop = [&] { return options_.stop != nullptr && options_.stop->load(); };
+    hooks.tick = [&] { if (pool) pool->supervise(); };
+    const BatchOutcome outcome =
+        service.evaluate(hash_, to_dispatch, info_.objective_columns.size(), hooks);
+    for (std::size_t j = 0; j < to_dispatch.size(); ++j) {
+      if (outcome.results[j]) {
+        auto e = evaluation_of(to_dispatch[j], *outcome.results[j]);
+        state_.in_progress[e.genome()] = e;
+        evaluated[dispatch_index[j]] = std::move(e);
+      }
+    }
+    if (outcome.interrupted) return false;
+
+    std::uint64_t new_failures = 0;
+    for (std::size_t i = 0; i < genomes.size(); ++i) {
+      if (!evaluated[i]) evaluated[i] = *evaluated[first_index.at(genomes[i])];
+    }
+    for (const auto& [genome, index] : first_index) {
+      if (state_.cache.count(genome) == 0) {
+        if (!evaluated[index]->valid()) ++new_failures;
+        state_.cache[genome] = *evaluated[index];
+      }
+    }
+    state_.in_progress.clear();
+
+    select_archive(evaluated);
+    record_history(to_dispatch.size() + reused, hits, new_failures, elapsed());
+    ++state_.completed;
+    store_.write(to_checkpoint(config_, hash_, state_));
+    write_outputs(options_.out_dir, info_, state_.archive, state_.history);
+    print_progress(service, to_dispatch.size() + reused, generation_start, elapsed());
+    return true;
+  }
+
+  void select_archive(const std::vector<std::optional<v1::Evaluation>>& population) {
+    std::vector<v1::Evaluation> pool;
+    for (const auto& e : population) pool.push_back(*e);
+    pool.insert(pool.end(), state_.archive.begin(), state_.archive.end());
+    std::vector<spea2::Candidate> candidates;
+    for (const auto& e : pool) {
+      candidates.push_back({to_minimised(info_, {e.objectives().begin(), e.objectives().end()}),
+                            e.valid()});
+    }
+    const std::size_t k =
+        config_.density_k() != 0 ? config_.density_k()
+                                 : spea2::default_density_k(config_.population(), config_.archive_size());
+    const auto fitness = spea2::assign_fitness(candidates, k);
+    const auto selected = spea2::environmental_selection(candidates, fitness, config_.archive_size());
+    std::vector<v1::Evaluation> archive;
+    for (const std::size_t i : selected) {
+      archive.push_back(pool[i]);
+      archive.back().set_fitness(fitness.fitness[i]);
+    }
+    state_.archive = std::move(archive);
+  }
+
+  double archive_hypervolume() const {
+    if (config_.hypervolume_reference_size() == 0) return 0.0;
+    std::vector<std::vector<double>> front;
+    for (const auto& m : state_.archive) {
+      if (m.valid() && m.fitness() < 1.0) {
+        front.push_back(to_minimised(info_, {m.objectives().begin(), m.objectives().end()}));
+      }
+    }
+    return spea2::hypervolume(front, {config_.hypervolume_reference().begin(),
+                                      config_.hypervolume_reference().end()});
+  }
+
+  void record_history(std::uint64_t evaluations, std::uint64_t hits, std::uint64_t failures,
+                      double elapsed_s) {
+    v1::HistoryRow row;
+    const v1::HistoryRow* previous = state_.history.empty() ? nullptr : &state_.history.back();
+    row.set_generation(state_.completed + 1);
+    row.set_evaluations((previous ? previous->evaluations() : 0) + evaluations);
+    row.set_cache_hits((previous ? previous->cache_hits() : 0) + hits);
+    row.set_failed((previous ? previous->failed() : 0) + failures);
+    row.set_hypervolume(archive_hypervolume());
+    row.set_archive_size(static_cast<std::uint32_t>(state_.archive.size()));
+    row.set_elapsed_s(elapsed_s);
+    state_.history.push_back(row);
+  }
+
+  void print_progress(const MasterService& service, std::size_t evaluations,
+                      Clock::time_point generation_start, double elapsed_s) const {
+    const double generation_s = std::chrono::duration<double>(Clock::now() - generation_start).count();
+    const auto& row = state_.history.back();
+    const double per_generation = elapsed_s / static_cast<double>(state_.completed);
+    const double eta = per_generation * static_cast<double>(config_.generations() - state_.completed);
+    std::printf("generation %u/%u  evaluations %llu  %.0f eval/s  workers %zu  failed %llu  "
+                "hypervolume %.6f  ETA %s\n",
+                state_.completed, config_.generations(),
+                static_cast<unsigned long long>(row.evaluations()),
+                generation_s > 0 ? static_cast<double>(evaluations) / generation_s : 0.0,
+                service.worker_count(), static_cast<unsigned long long>(row.failed()),
+                row.hypervolume(), format_duration(eta).c_str());
+    std::fflush(stdout);
+  }
+
+  RunConfig config_;
+  RunOptions options_;
+  std::string hash_;
+  ProblemInfo info_;
+  CheckpointStore store_;
+  RunState state_;
+};
+
+}  // namespace
+
+int run_optimisation(const RunConfig& effective, const RunOptions& options) {
+  if (effective.problem() == v1::LONGJUMP) {
+    throw RunError(
+        "problem = longjump is not available in this build yet: the musculoskeletal body and the "
+        "sand pit come with issues 3 and 4 (available now: zdt1, zdt2, zdt3, zdt4, zdt6, dtlz2)");
+  }
+  Run run(effective, options);
+  return run.execute();
+}
+
+}  // namespace longjump

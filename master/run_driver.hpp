@@ -1,0 +1,39 @@
+// The run driver: owns one optimisation run from its effective config to its outputs. It asks
+// SPEA2 for genomes, has MasterService evaluate them, feeds the objectives back, and after every
+// generation writes a checkpoint, archive.csv and history.csv (DESIGN.md §4, §7, §8).
+//
+// Determinism: generation g draws only from Rng(seed, g); results are placed by batch index, never
+// by arrival order; the evaluation cache and the partial results of an interrupted generation are
+// checkpointed. So the outputs are byte-identical whatever the worker count, crashes or resumes.
+//
+// Must never: simulate, or write anything outside the run's output directory.
+#pragma once
+
+#include <atomic>
+#include <filesystem>
+#include <string>
+
+#include "common/config.hpp"
+
+namespace longjump {
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  bool resume = false;
+  unsigned local_workers = 0;     // embedded worker processes to spawn
+  unsigned worker_slots = 1;      // slots each local worker runs
+  std::string bind_endpoint;      // where the ROUTER binds
+  const std::atomic<bool>* stop = nullptr;  // set by SIGINT / SIGTERM
+};
+
+class RunError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Runs (or resumes) to the last generation, or until *stop, when it checkpoints and returns.
+/// Returns the process exit code. Throws RunError / ConfigError / CheckpointError on bad input,
+/// before anything in out_dir is overwritten.
+int run_optimisation(const RunConfig& effective, const RunOptions& options);
+
+}  // namespace longjump

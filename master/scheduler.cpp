@@ -1,0 +1,162 @@
+#include "master/scheduler.hpp"
+
+#include <algorithm>
+
+namespace longjump {
+
+std::chrono::steady_clock::duration Scheduler::interval() const {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      settings_.heartbeat_interval);
+}
+
+void Scheduler::worker_joined(const PeerId& peer, std::string worker_id, unsigned slots,
+                              SteadyTime now) {
+  auto [it, inserted] = workers_.try_emplace(peer);
+  if (inserted) ++counters_.workers_joined;
+  it->second.worker_id = std::move(worker_id);
+  it->second.slots = std::max(1u, slots);
+  it->second.last_heard = now;
+  it->second.last_heartbeat_sent = now;
+}
+
+bool Scheduler::heard_from(const PeerId& peer, SteadyTime now) {
+  const auto it = workers_.find(peer);
+  if (it == workers_.end()) return false;
+  it->second.last_heard = now;
+  return true;
+}
+
+void Scheduler::add_task(std::uint64_t task_id) {
+  if (!outstanding_.try_emplace(task_id).second) return;
+  queue_.push_back(task_id);
+}
+
+bool Scheduler::complete(const PeerId& peer, std::uint64_t task_id, std::uint32_t attempt) {
+  (void)attempt;  // any attempt's valid result is the same pure function of (config, genome)
+  const auto it = outstanding_.find(task_id);
+  if (it == outstanding_.end()) {
+    ++counters_.late_results;
+    const auto w = workers_.find(peer);
+    if (w != workers_.end()) w->second.in_flight.erase(task_id);
+    return false;
+  }
+  if (it->second.peer) {
+    const auto w = workers_.find(*it->second.peer);
+    if (w != workers_.end()) w->second.in_flight.erase(task_id);
+  }
+  outstanding_.erase(it);
+  // It may still be queued after a lease expiry or a worker loss; skipping it there is cheaper
+  // than a search now.
+  return true;
+}
+
+void Scheduler::cancel_all() {
+  outstanding_.clear();
+  queue_.clear();
+  for (auto& [_, w] : workers_) w.in_flight.clear();
+}
+
+std::vector<PeerId> Scheduler::peers() const {
+  std::vector<PeerId> all;
+  for (const auto& [peer, _] : workers_) all.push_back(peer);
+  return all;
+}
+
+std::size_t Scheduler::total_slots() const {
+  std::size_t slots = 0;
+  for (const auto& [_, w] : workers_) slots += w.slots;
+  return slots;
+}
+
+std::vector<Dispatch> Scheduler::dispatch(SteadyTime now) {
+  std::vector<Dispatch> out;
+  const auto lease = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      settings_.task_lease);
+  while (!queue_.empty()) {
+    const std::uint64_t task_id = queue_.front();
+    const auto task_it = outstanding_.find(task_id);
+    if (task_it == outstanding_.end() || task_it->second.peer) {
+      queue_.pop_front();  // completed meanwhile, or a stale entry
+      continue;
+    }
+    // Least loaded relative to capacity; the map order breaks ties by peer id.
+    Worker* best = nullptr;
+    const PeerId* best_peer = nullptr;
+    for (auto& [peer, w] : workers_) {
+      const std::size_t capacity = std::size_t{w.slots} * settings_.tasks_per_slot;
+      if (w.in_flight.size() >= capacity) continue;
+      if (best == nullptr || w.in_flight.size() * best->slots < best->in_flight.size() * w.slots) {
+        best = &w;
+        best_peer = &peer;
+      }
+    }
+    if (best == nullptr) break;
+    queue_.pop_front();
+    Task& task = task_it->second;
+    task.peer = *best_peer;
+    task.lease_end = now + lease;
+    if (task.next_attempt > 0) ++counters_.redispatched;
+    out.push_back({*best_peer, task_id, task.next_attempt});
+    ++task.next_attempt;
+    best->in_flight.insert(task_id);
+  }
+  return out;
+}
+
+void Scheduler::requeue(std::uint64_t task_id, Task& task) {
+  task.peer.reset();
+  queue_.push_front(task_id);
+}
+
+std::vector<PeerId> Scheduler::expire(SteadyTime now) {
+  std::vector<PeerId> dead;
+  const auto silence_limit = interval() * settings_.liveness;
+  for (auto it = workers_.begin(); it != workers_.end();) {
+    if (now - it->second.last_heard > silence_limit) {
+      // Requeue in descending id order so that the queue front holds them in ascending order.
+      for (auto t = it->second.in_flight.rbegin(); t != it->second.in_flight.rend(); ++t) {
+        const auto task = outstanding_.find(*t);
+        if (task != outstanding_.end() && task->second.peer == it->first) requeue(*t, task->second);
+      }
+      dead.push_back(it->first);
+      ++counters_.workers_lost;
+      it = workers_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  for (auto it = outstanding_.rbegin(); it != outstanding_.rend(); ++it) {
+    Task& task = it->second;
+    if (task.peer && now >= task.lease_end) {
+      const auto w = workers_.find(*task.peer);
+      if (w != workers_.end()) w->second.in_flight.erase(it->first);
+      requeue(it->first, task);
+    }
+  }
+  return dead;
+}
+
+std::vector<PeerId> Scheduler::heartbeats_due(SteadyTime now) {
+  std::vector<PeerId> due;
+  for (auto& [peer, w] : workers_) {
+    if (now - w.last_heartbeat_sent >= interval()) {
+      w.last_heartbeat_sent = now;
+      due.push_back(peer);
+    }
+  }
+  return due;
+}
+
+SteadyTime Scheduler::next_deadline() const {
+  SteadyTime next = SteadyTime::max();
+  for (const auto& [_, w] : workers_) {
+    next = std::min({next, w.last_heartbeat_sent + interval(),
+                     w.last_heard + interval() * settings_.liveness});
+  }
+  for (const auto& [_, t] : outstanding_) {
+    if (t.peer) next = std::min(next, t.lease_end);
+  }
+  return next;
+}
+
+}  // namespace longjump

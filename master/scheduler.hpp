@@ -1,0 +1,109 @@
+// The master's bookkeeping of workers and tasks, as a pure state machine: every method takes the
+// current time and returns what to send, so it is tested without sockets or sleeps.
+//
+// Workers register with Hello and stay alive while they are heard from: any message counts, and
+// one silent for `liveness` heartbeat intervals is dead. A worker is given up to
+// slots x tasks_per_slot tasks at once (several in flight per slot hide the round trip). Every
+// dispatch has a lease; when the lease expires or the worker dies the task goes back to the
+// front of the queue with attempt + 1. The first valid result for an outstanding task completes
+// it, whichever attempt or worker it comes from; later ones are counted and dropped.
+//
+// Must never: do I/O, read the clock itself, or decide anything from arrival order that could
+// reach the results (results are keyed by task id).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace longjump {
+
+using SteadyTime = std::chrono::steady_clock::time_point;
+using PeerId = std::string;  // the ROUTER routing id of a worker's connection
+
+struct SchedulerSettings {
+  std::chrono::duration<double> heartbeat_interval{1.0};
+  unsigned liveness = 3;
+  std::chrono::duration<double> task_lease{600.0};
+  unsigned tasks_per_slot = 2;
+};
+
+struct Dispatch {
+  PeerId peer;
+  std::uint64_t task_id = 0;
+  std::uint32_t attempt = 0;
+};
+
+struct SchedulerCounters {
+  std::uint64_t redispatched = 0;     // attempts beyond the first
+  std::uint64_t late_results = 0;     // results for tasks already done, or unknown
+  std::uint64_t workers_joined = 0;
+  std::uint64_t workers_lost = 0;
+};
+
+class Scheduler {
+ public:
+  explicit Scheduler(SchedulerSettings settings) : settings_(settings) {}
+
+  /// A Hello: registers (or re-registers) the peer with its slots.
+  void worker_joined(const PeerId& peer, std::string worker_id, unsigned slots, SteadyTime now);
+  /// Any message from a registered peer keeps it alive. Returns false if the peer is unknown.
+  bool heard_from(const PeerId& peer, SteadyTime now);
+  bool is_registered(const PeerId& peer) const { return workers_.count(peer) != 0; }
+
+  /// Queues a new task (attempt 0 on first dispatch).
+  void add_task(std::uint64_t task_id);
+  /// A result arrived. Returns true when it completes an outstanding task (the caller keeps it);
+  /// false when the task is done already or unknown (the caller drops it).
+  bool complete(const PeerId& peer, std::uint64_t task_id, std::uint32_t attempt);
+
+  /// Assigns queued tasks to workers with free capacity, least-loaded first, ties by peer id.
+  std::vector<Dispatch> dispatch(SteadyTime now);
+  /// Removes dead workers (returned) and requeues their tasks; requeues tasks whose lease ran out.
+  std::vector<PeerId> expire(SteadyTime now);
+  /// Peers due a heartbeat from the master (marks them sent).
+  std::vector<PeerId> heartbeats_due(SteadyTime now);
+
+  /// Forgets every outstanding task (an interrupted batch); their late results count as late.
+  void cancel_all();
+  /// Registered peers, in id order.
+  std::vector<PeerId> peers() const;
+
+  std::size_t outstanding_tasks() const { return outstanding_.size(); }
+  std::size_t queued_tasks() const { return queue_.size(); }
+  std::size_t worker_count() const { return workers_.size(); }
+  std::size_t total_slots() const;
+  /// Earliest time at which expire() or heartbeats_due() may have something to do.
+  SteadyTime next_deadline() const;
+  const SchedulerCounters& counters() const { return counters_; }
+
+ private:
+  struct Worker {
+    std::string worker_id;
+    unsigned slots = 1;
+    SteadyTime last_heard;
+    SteadyTime last_heartbeat_sent;
+    std::set<std::uint64_t> in_flight;  // task ids
+  };
+  struct Task {
+    std::uint32_t next_attempt = 0;
+    std::optional<PeerId> peer;  // where it is in flight
+    SteadyTime lease_end;
+  };
+
+  void requeue(std::uint64_t task_id, Task& task);
+  std::chrono::steady_clock::duration interval() const;
+
+  SchedulerSettings settings_;
+  std::map<PeerId, Worker> workers_;
+  std::map<std::uint64_t, Task> outstanding_;
+  std::deque<std::uint64_t> queue_;
+  SchedulerCounters counters_;
+};
+
+}  // namespace longjump

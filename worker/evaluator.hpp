@@ -1,0 +1,36 @@
+// The worker's view of a problem: an immutable evaluator built once from an effective config
+// and shared by all of the worker's evaluation threads (hence `evaluate` is const and reentrant).
+//
+// Must never: touch sockets; throw out of evaluate (a bad genome or a diverged simulation is a
+// FAILED evaluation with a reason, a final answer the master records).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/config.hpp"
+#include "longjump/v1/wire.pb.h"
+
+namespace longjump {
+
+struct EvaluationOutcome {
+  bool ok = false;
+  std::vector<double> objectives;  // the problem's own units and senses
+  std::string error;               // why not ok
+  v1::Counters counters;           // wall_s is filled by the caller
+};
+
+class Evaluator {
+ public:
+  virtual ~Evaluator() = default;
+  /// A pure function of (config, genome): bit-identical on any worker, at any attempt.
+  virtual EvaluationOutcome evaluate(std::string_view packed_genome) const = 0;
+};
+
+/// Builds the evaluator of an effective config. Throws ConfigError if this build cannot evaluate
+/// the problem.
+std::unique_ptr<Evaluator> make_evaluator(const RunConfig& effective);
+
+}  // namespace longjump

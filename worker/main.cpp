@@ -1,0 +1,84 @@
+// longjump-worker: a stateless evaluation process (DESIGN.md §2).
+//   longjump-worker --connect ENDPOINT [--slots N]
+//   longjump-worker simulate ...      (one evaluation with full traces; comes with issue 3)
+#include <signal.h>
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <cstdlib>
+#include <iostream>
+#include <spdlog/spdlog.h>
+#include <string>
+#include <thread>
+
+#include "common/logging.hpp"
+#include "worker/worker_service.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+void install_signal_handlers() {
+  struct sigaction action{};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+}
+
+// A worker spawned by an embedded master must not outlive it (the master restarts its own
+// workers; orphans would wait forever for a master that is gone).
+void follow_parent_if_asked() {
+  const char* parent = std::getenv("LONGJUMP_EXIT_WITH_PARENT");
+  if (parent == nullptr) return;
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (std::to_string(getppid()) != parent) g_stop.store(true);  // the parent died before prctl
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"longjump-worker: evaluates genomes for a longjump master"};
+  app.require_subcommand(0, 1);
+  longjump::WorkerOptions options;
+  std::string log_level = "info";
+  app.add_option("--connect", options.connect_endpoint,
+                 "master endpoint to connect to, e.g. tcp://master-host:5555");
+  app.add_option("--slots", options.slots, "concurrent evaluations (threads)")
+      ->check(CLI::Range(1, 1024))
+      ->default_val(1);
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->default_val("info");
+  auto* simulate = app.add_subcommand("simulate", "one evaluation with full traces");
+  simulate->allow_extras();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    longjump::setup_logging("worker", log_level);
+  } catch (const std::exception& e) {
+    std::cerr << "longjump-worker: " << e.what() << "\n";
+    return 2;
+  }
+  if (simulate->parsed()) {
+    std::cerr << "longjump-worker simulate: the long-jump simulation is not in this build yet "
+                 "(issue 3)\n";
+    return 2;
+  }
+  if (options.connect_endpoint.empty()) {
+    std::cerr << "longjump-worker: --connect ENDPOINT is required (e.g. tcp://127.0.0.1:5555)\n"
+              << app.help();
+    return 2;
+  }
+  install_signal_handlers();
+  follow_parent_if_asked();
+  try {
+    return longjump::run_worker(options, g_stop, nullptr);
+  } catch (const std::exception& e) {
+    spdlog::critical("worker failed: {}", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,259 @@
+#include "worker/worker_service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <thread>
+#include <vector>
+#include <zmq.hpp>
+
+#include "common/config.hpp"
+#include "common/envelope.hpp"
+#include "worker/evaluation_pool.hpp"
+
+namespace longjump {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Seconds = std::chrono::duration<double>;
+
+constexpr const char* kResultsEndpoint = "inproc://longjump-worker-results";
+constexpr const char* kBuildVersion = "longjump 0.1.0";
+
+enum class SessionEnd { kMasterLost, kStopped, kShutdown, kRejected };
+
+class WorkerSession {
+ public:
+  WorkerSession(const WorkerOptions& options, const std::atomic<bool>& stop, WorkerStats& stats)
+      : options_(options),
+        stop_(stop),
+        stats_(stats),
+        results_(context_, zmq::socket_type::pull),
+        worker_id_(make_worker_id()) {
+    results_.bind(kResultsEndpoint);
+    pool_ = std::make_unique<EvaluationPool>(context_, kResultsEndpoint, options_.slots);
+  }
+
+  int run() {
+    auto backoff = options_.backoff_initial;
+    for (;;) {
+      const SessionEnd end = connect_and_serve();
+      switch (end) {
+        case SessionEnd::kStopped:
+        case SessionEnd::kShutdown: return 0;
+        case SessionEnd::kRejected: return 1;
+        case SessionEnd::kMasterLost: break;
+      }
+      if (welcomed_once_) backoff = options_.backoff_initial;
+      welcomed_once_ = false;
+      spdlog::warn("master at {} not answering; reconnecting in {:.0f} s", options_.connect_endpoint,
+                   Seconds(backoff).count());
+      if (!sleep_unless_stopped(backoff)) {
+        finish_after_stop(nullptr);
+        return 0;
+      }
+      backoff = std::min(backoff * 2, options_.backoff_max);
+    }
+  }
+
+ private:
+  bool sleep_unless_stopped(std::chrono::milliseconds duration) {
+    const auto until = Clock::now() + duration;
+    while (Clock::now() < until) {
+      if (stop_.load()) return false;
+      forward_results(nullptr);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return !stop_.load();
+  }
+
+  void send(zmq::socket_t& dealer, v1::Envelope envelope) {
+    const std::string bytes = encode_envelope(std::move(envelope));
+    dealer.send(zmq::buffer(bytes), zmq::send_flags::dontwait);
+  }
+
+  // Moves finished results to the master, or holds them while there is no welcomed connection.
+  void forward_results(zmq::socket_t* dealer) {
+    zmq::message_t message;
+    while (results_.recv(message, zmq::recv_flags::dontwait)) {
+      held_results_.emplace_back(message.to_string());
+      ++stats_.tasks_done;
+    }
+    if (dealer == nullptr) return;
+    for (const auto& bytes : held_results_) dealer->send(zmq::buffer(bytes), zmq::send_flags::dontwait);
+    held_results_.clear();
+  }
+
+  SessionEnd connect_and_serve() {
+    // Tasks waiting for a config belong to the lost connection; the master re-dispatches them.
+    waiting_for_config_.clear();
+    requested_.clear();
+    zmq::socket_t dealer(context_, zmq::socket_type::dealer);
+    configure_socket(dealer);
+    // A fresh identity per connection: the master may still hold the previous one as registered.
+    dealer.set(zmq::sockopt::routing_id, worker_id_ + "/" + std::to_string(++stats_.connections));
+    dealer.connect(options_.connect_endpoint);
+
+    v1::Envelope hello;
+    hello.mutable_hello()->set_worker_id(worker_id_);
+    hello.mutable_hello()->set_build_version(kBuildVersion);
+    hello.mutable_hello()->set_slots(static_cast<std::uint32_t>(options_.slots));
+    send(dealer, hello);
+
+    Seconds interval(1.0);
+    unsigned liveness = 3;
+    bool welcomed = false;
+    auto last_heard = Clock::now();
+    auto next_heartbeat = Clock::now() + interval;
+
+    for (;;) {
+      if (stop_.load()) return finish_after_stop(welcomed ? &dealer : nullptr);
+      const auto now = Clock::now();
+      if (now - last_heard > interval * liveness) {
+        const std::size_t dropped = pool_->drop_queued();
+        if (dropped > 0) spdlog::info("dropped {} queued tasks; the master re-dispatches them", dropped);
+        return SessionEnd::kMasterLost;
+      }
+      if (welcomed && now >= next_heartbeat) {
+        v1::Envelope heartbeat;
+        heartbeat.mutable_heartbeat();
+        send(dealer, heartbeat);
+        next_heartbeat = now + std::chrono::duration_cast<Clock::duration>(interval);
+      }
+      const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(std::min<Clock::duration>(
+          std::chrono::duration_cast<Clock::duration>(next_heartbeat - Clock::now()),
+          std::chrono::milliseconds(100)));
+      std::array<zmq::pollitem_t, 2> items = {
+          zmq::pollitem_t{dealer.handle(), 0, ZMQ_POLLIN, 0},
+          zmq::pollitem_t{results_.handle(), 0, ZMQ_POLLIN, 0}};
+      try {
+        zmq::poll(items.data(), items.size(), std::max(wait, std::chrono::milliseconds(0)));
+      } catch (const zmq::error_t& e) {
+        if (e.num() == EINTR) continue;
+        throw;
+      }
+      if (items[1].revents & ZMQ_POLLIN) forward_results(welcomed ? &dealer : nullptr);
+      if (!(items[0].revents & ZMQ_POLLIN)) continue;
+
+      zmq::message_t frame;
+      while (dealer.recv(frame, zmq::recv_flags::dontwait)) {
+        last_heard = Clock::now();
+        const DecodedEnvelope decoded = decode_envelope(frame.to_string_view());
+        if (!decoded.envelope) {
+          ++stats_.dropped_messages;
+          spdlog::warn("dropped a message from the master: {}", decoded.error);
+          continue;
+        }
+        const v1::Envelope& envelope = *decoded.envelope;
+        switch (envelope.body_case()) {
+          case v1::Envelope::kWelcome:
+            if (!welcomed) {
+              welcomed = true;
+              welcomed_once_ = true;
+              interval = Seconds(envelope.welcome().heartbeat_interval_s());
+              liveness = std::max(1u, envelope.welcome().heartbeat_liveness());
+              next_heartbeat = Clock::now();
+              spdlog::info("joined master at {} as {} with {} slots", options_.connect_endpoint,
+                           worker_id_, options_.slots);
+              forward_results(&dealer);
+            }
+            break;
+          case v1::Envelope::kReject:
+            spdlog::error("master rejected this worker: {}", envelope.reject().reason());
+            return SessionEnd::kRejected;
+          case v1::Envelope::kHeartbeat: break;
+          case v1::Envelope::kTask: on_task(dealer, envelope.task()); break;
+          case v1::Envelope::kConfigReply: on_config_reply(envelope.config_reply()); break;
+          case v1::Envelope::kShutdown:
+            spdlog::info("master shut the run down: {}", envelope.shutdown().reason());
+            return SessionEnd::kShutdown;
+          default:
+            ++stats_.dropped_messages;
+            spdlog::warn("dropped an out-of-protocol message (body {}) from the master",
+                         static_cast<int>(envelope.body_case()));
+        }
+      }
+    }
+  }
+
+  void on_task(zmq::socket_t& dealer, const v1::Task& task) {
+    const auto known = evaluators_.find(task.config_hash());
+    if (known != evaluators_.end()) {
+      pool_->submit({known->second, task});
+      return;
+    }
+    waiting_for_config_[task.config_hash()].push_back(task);
+    if (requested_.insert(task.config_hash()).second) {
+      v1::Envelope request;
+      request.mutable_config_request()->set_config_hash(task.config_hash());
+      send(dealer, request);
+    }
+  }
+
+  void on_config_reply(const v1::ConfigReply& reply) {
+    requested_.erase(reply.config_hash());
+    auto waiting = waiting_for_config_.extract(reply.config_hash());
+    std::shared_ptr<const Evaluator> evaluator;
+    std::string error;
+    try {
+      const RunConfig effective = make_effective(reply.config());
+      if (config_hash(effective) != reply.config_hash()) {
+        error = "the master's config does not match its hash " + reply.config_hash();
+      } else {
+        evaluator = make_evaluator(effective);
+      }
+    } catch (const ConfigError& e) {
+      error = e.what();
+    }
+    if (!evaluator) {
+      // Tasks stay unanswered: the master's leases re-dispatch them to workers that can.
+      spdlog::error("cannot evaluate config {}: {}", reply.config_hash(), error);
+      return;
+    }
+    evaluators_[reply.config_hash()] = evaluator;
+    if (waiting.empty()) return;
+    for (auto& task : waiting.mapped()) pool_->submit({evaluator, std::move(task)});
+  }
+
+  // Stop taking tasks, let the running ones finish, report them, and end.
+  SessionEnd finish_after_stop(zmq::socket_t* dealer) {
+    const std::size_t dropped = pool_->drop_queued();
+    spdlog::info("stopping: {} queued tasks dropped, waiting for {} running", dropped,
+                 pool_->outstanding());
+    while (pool_->outstanding() > 0) {
+      forward_results(dealer);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    std::array<zmq::pollitem_t, 1> items = {zmq::pollitem_t{results_.handle(), 0, ZMQ_POLLIN, 0}};
+    zmq::poll(items.data(), items.size(), std::chrono::milliseconds(50));
+    forward_results(dealer);
+    return SessionEnd::kStopped;
+  }
+
+  const WorkerOptions& options_;
+  const std::atomic<bool>& stop_;
+  WorkerStats& stats_;
+  zmq::context_t context_;
+  zmq::socket_t results_;
+  std::unique_ptr<EvaluationPool> pool_;
+  std::string worker_id_;
+  bool welcomed_once_ = false;
+  std::map<std::string, std::shared_ptr<const Evaluator>> evaluators_;
+  std::map<std::string, std::vector<v1::Task>> waiting_for_config_;
+  std::set<std::string> requested_;
+  std::vector<std::string> held_results_;
+};
+
+}  // namespace
+
+int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, WorkerStats* stats) {
+  WorkerStats local;
+  WorkerSession session(options, stop, stats ? *stats : local);
+  const int rc = session.run();
+  return rc;
+}
+
+}  // namespace longjump
