@@ -264,14 +264,18 @@ std::string config_hash(const RunConfig& effective) {
 }
 
 std::string result_differences(const RunConfig& stored, const RunConfig& requested) {
+  // The fields that may change on resume are cleared rather than ignored, so the report lists
+  // only real differences.
+  const auto comparable = [](RunConfig c) {
+    c.clear_service();
+    c.clear_benchmark_delay_ms();
+    c.clear_generations();
+    return c;
+  };
   pb::util::MessageDifferencer differ;
-  const auto* d = RunConfig::descriptor();
-  for (const char* ignored : {"service", "benchmark_delay_ms", "generations"}) {
-    differ.IgnoreField(d->FindFieldByName(ignored));
-  }
   std::string report;
   differ.ReportDifferencesToString(&report);
-  differ.Compare(stored, requested);
+  differ.Compare(comparable(stored), comparable(requested));
   return report;
 }
 

@@ -1,0 +1,165 @@
+#include "common/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "common/problem_info.hpp"
+
+namespace longjump {
+namespace {
+
+RunConfig effective_preset(const std::string& name) { return make_effective(load_preset(name)); }
+
+// The message of the ConfigError thrown by make_effective for `text` layered on the zdt1 preset.
+std::string error_for(const std::string& text) {
+  RunConfig c = load_preset("zdt1");
+  overlay(c, parse_textproto(text, "test"));
+  try {
+    make_effective(c);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, EveryPresetIsValid) {
+  const auto names = preset_names();
+  for (const char* expected : {"paper-case1", "paper-case2", "quick", "zdt1", "zdt2", "zdt3",
+                               "zdt4", "zdt6", "dtlz2"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
+  }
+  for (const auto& name : names) EXPECT_NO_THROW(effective_preset(name)) << name;
+}
+
+TEST(Config, PaperPresetsHoldThePaperSettings) {
+  const RunConfig c = effective_preset("paper-case1");
+  EXPECT_EQ(c.problem(), v1::LONGJUMP);
+  EXPECT_EQ(c.population(), 30u);
+  EXPECT_EQ(c.archive_size(), 30u);
+  EXPECT_EQ(c.generations(), 200u);
+  EXPECT_EQ(c.bits_per_gene(), 10u);
+  EXPECT_DOUBLE_EQ(mutation_rate_value(c, 1330), 0.02);
+  EXPECT_EQ(problem_info(c).layout.total_bits(), 1330u);  // 19 muscles x 7 points x 10 bits
+  EXPECT_EQ(effective_preset("paper-case2").objectives_size(), 3);
+}
+
+TEST(Config, LaterLayersOverrideAndReplaceLists) {
+  RunConfig c = load_preset("zdt1");
+  overlay(c, parse_textproto("population: 12 hypervolume_reference: [2, 3]", "file"));
+  overlay(c, parse_textproto("seed: 99", "flags"));
+  const RunConfig e = make_effective(c);
+  EXPECT_EQ(e.population(), 12u);
+  EXPECT_EQ(e.archive_size(), 12u);  // defaults to the population
+  EXPECT_EQ(e.generations(), 200u);  // from the preset
+  EXPECT_EQ(e.seed(), 99u);
+  ASSERT_EQ(e.hypervolume_reference_size(), 2);
+  EXPECT_EQ(e.hypervolume_reference(0), 2.0);
+}
+
+TEST(Config, MutationRateOneOverL) {
+  const RunConfig c = effective_preset("zdt1");
+  EXPECT_DOUBLE_EQ(mutation_rate_value(c, 300), 1.0 / 300.0);
+}
+
+TEST(Config, BadValuesNameFieldValueAndRange) {
+  const std::string population = error_for("population: 0");
+  EXPECT_NE(population.find("population = 0"), std::string::npos) << population;
+  EXPECT_NE(population.find("1 to 100000"), std::string::npos) << population;
+
+  const std::string mutation = error_for("mutation_rate: \"1.5\"");
+  EXPECT_NE(mutation.find("mutation_rate = \"1.5\""), std::string::npos) << mutation;
+  EXPECT_NE(mutation.find("1/L"), std::string::npos) << mutation;
+  EXPECT_NE(error_for("mutation_rate: \"0.1x\"").find("mutation_rate"), std::string::npos);
+  EXPECT_NE(error_for("crossover_rate: -0.1").find("crossover_rate = -0.1"), std::string::npos);
+  EXPECT_NE(error_for("bits_per_gene: 33").find("bits_per_gene = 33"), std::string::npos);
+  EXPECT_NE(error_for("generations: 0").find("generations = 0"), std::string::npos);
+  EXPECT_NE(error_for("archive_size: 0").find("archive_size = 0"), std::string::npos);
+  EXPECT_NE(error_for("density_k: 60").find("density_k = 60"), std::string::npos);
+  EXPECT_NE(error_for("hypervolume_reference: [1]").find("hypervolume_reference"), std::string::npos);
+  EXPECT_NE(error_for("objectives: [DISTANCE]").find("objectives"), std::string::npos);
+  EXPECT_NE(error_for("sand { mode: FULL }").find("sand"), std::string::npos);
+  EXPECT_NE(error_for("service { heartbeat_interval_s: 0 }").find("service.heartbeat_interval_s"),
+            std::string::npos);
+}
+
+TEST(Config, LongjumpObjectivesMustBeThePapersCases) {
+  RunConfig c = load_preset("paper-case1");
+  overlay(c, parse_textproto("objectives: [EFFORT, DISTANCE]", "file"));
+  EXPECT_THROW(make_effective(c), ConfigError);
+  EXPECT_THROW(parse_objective_list("distance,speed"), ConfigError);
+  EXPECT_EQ(parse_objective_list("distance,effort,joint_load").size(), 3u);
+}
+
+TEST(Config, SyntaxErrorsAndUnknownFieldsNameTheLine) {
+  try {
+    parse_textproto("population: 3\nno_such_field: 4\n", "my.textproto");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("my.textproto"), std::string::npos) << what;
+    EXPECT_NE(what.find("line 2"), std::string::npos) << what;
+    EXPECT_NE(what.find("no_such_field"), std::string::npos) << what;
+  }
+}
+
+TEST(Config, UnknownNamesListTheAllowedOnes) {
+  try {
+    parse_problem_name("nope");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("zdt1"), std::string::npos);
+  }
+  EXPECT_EQ(parse_problem_name("ZDT3"), v1::ZDT3);
+  EXPECT_THROW(load_preset("nope"), ConfigError);
+  EXPECT_THROW(parse_sand_mode("wet"), ConfigError);
+}
+
+TEST(Config, DefaultPresetFollowsTheProblem) {
+  EXPECT_EQ(default_preset_for(parse_textproto("problem: DTLZ2", "f")), "dtlz2");
+  EXPECT_EQ(default_preset_for(RunConfig{}), "paper-case1");
+}
+
+TEST(Config, HashIgnoresServiceSettingsButNotResults) {
+  const RunConfig a = effective_preset("zdt1");
+  RunConfig b = a;
+  b.mutable_service()->set_task_lease_s(5);
+  b.set_benchmark_delay_ms(20);
+  EXPECT_EQ(config_hash(a), config_hash(b));
+  RunConfig c = a;
+  c.set_seed(a.seed() + 1);
+  EXPECT_NE(config_hash(a), config_hash(c));
+  EXPECT_EQ(config_hash(a).size(), 64u);
+}
+
+TEST(Config, ResultDifferencesNameTheFields) {
+  const RunConfig a = effective_preset("zdt1");
+  RunConfig b = a;
+  b.set_generations(500);
+  b.mutable_service()->set_heartbeat_liveness(7);
+  EXPECT_EQ(result_differences(a, b), "");
+  b.set_seed(77);
+  b.set_population(40);
+  const std::string diff = result_differences(a, b);
+  EXPECT_NE(diff.find("seed"), std::string::npos) << diff;
+  EXPECT_NE(diff.find("population"), std::string::npos) << diff;
+}
+
+TEST(Config, TextRoundTripIsExact) {
+  const RunConfig a = effective_preset("dtlz2");
+  const RunConfig b = parse_textproto(to_textproto(a), "round trip");
+  EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
+  EXPECT_EQ(config_hash(a), config_hash(make_effective(b)));
+}
+
+TEST(ProblemInfo, ColumnsAndSenses) {
+  const ProblemInfo lj = problem_info(effective_preset("paper-case2"));
+  EXPECT_EQ(lj.objective_columns, (std::vector<std::string>{"distance_m", "effort", "joint_load_N"}));
+  EXPECT_EQ(to_minimised(lj, {6.5, 0.2, 3000}), (std::vector<double>{-6.5, 0.2, 3000}));
+  const ProblemInfo dtlz = problem_info(effective_preset("dtlz2"));
+  EXPECT_EQ(dtlz.objective_columns.size(), 3u);
+  EXPECT_EQ(dtlz.layout.genes, 12u);
+}
+
+}  // namespace
+}  // namespace longjump

@@ -1,0 +1,65 @@
+#include "common/envelope.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/rng.hpp"
+#include "master/outputs.hpp"
+
+namespace longjump {
+namespace {
+
+TEST(Envelope, RoundTripStampsTheVersion) {
+  v1::Envelope e;
+  e.mutable_task()->set_task_id(42);
+  e.mutable_task()->set_genome(std::string("\x00\x01", 2));
+  const auto decoded = decode_envelope(encode_envelope(e));
+  ASSERT_TRUE(decoded.envelope.has_value()) << decoded.error;
+  EXPECT_EQ(decoded.envelope->protocol_version(), v1::PROTOCOL_VERSION_CURRENT);
+  EXPECT_EQ(decoded.envelope->task().task_id(), 42u);
+}
+
+TEST(Envelope, RejectsWrongVersionNoBodyAndOversize) {
+  v1::Envelope e;
+  e.mutable_heartbeat();
+  e.set_protocol_version(static_cast<v1::ProtocolVersion>(7));
+  const auto wrong = decode_envelope(e.SerializeAsString());
+  EXPECT_FALSE(wrong.envelope.has_value());
+  EXPECT_TRUE(wrong.wrong_version);
+  EXPECT_NE(wrong.error.find("version 7"), std::string::npos);
+
+  v1::Envelope empty;
+  const auto no_body = decode_envelope(encode_envelope(empty));
+  EXPECT_FALSE(no_body.envelope.has_value());
+  EXPECT_FALSE(no_body.wrong_version);
+
+  const auto huge = decode_envelope(std::string(kMaxFrameBytes + 1, '\0'));
+  EXPECT_FALSE(huge.envelope.has_value());
+  EXPECT_NE(huge.error.find("exceeds"), std::string::npos);
+}
+
+TEST(Envelope, RandomBytesNeverCrashAndRarelyParse) {
+  Rng rng(1, 2);
+  for (int i = 0; i < 20000; ++i) {
+    std::string bytes(rng.below(64), '\0');
+    for (auto& c : bytes) c = static_cast<char>(rng.below(256));
+    const auto decoded = decode_envelope(bytes);
+    if (!decoded.envelope) {
+      EXPECT_FALSE(decoded.error.empty());
+    }
+  }
+}
+
+TEST(Outputs, NumbersRoundTripExactly) {
+  Rng rng(3, 4);
+  for (int i = 0; i < 10000; ++i) {
+    const double v = (rng.uniform01() - 0.5) * std::pow(10.0, static_cast<double>(rng.below(40)) - 20);
+    EXPECT_EQ(std::stod(format_number(v)), v);
+  }
+  EXPECT_EQ(format_number(0.5), "0.5");
+  EXPECT_EQ(format_number(std::nan("")), "nan");
+}
+
+}  // namespace
+}  // namespace longjump
