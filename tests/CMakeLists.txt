@@ -11,3 +11,4 @@ function(longjump_test name)
 endfunction()
 
 add_subdirectory(unit)
+add_subdirectory(quality)
