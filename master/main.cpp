@@ -47,7 +47,7 @@ std::string read_config_file(const std::string& path) {
 std::uint32_t to_u32(const std::string& field, std::int64_t value) {
   if (value < 0 || value > std::numeric_limits<std::uint32_t>::max()) {
     throw longjump::ConfigError(field + " = " + std::to_string(value) +
-                                " is not allowed (allowed: 0 to 4294967295)");
+                                " is not allowed (allowed: a whole number from 0 to 4294967295; see --help for the field's range)");
   }
   return static_cast<std::uint32_t>(value);
 }
