@@ -112,6 +112,12 @@ class Run {
       }
     }
     write_outputs(options_.out_dir, info_, state_.archive, state_.history);
+    const auto& counters = service.scheduler_counters();
+    spdlog::info("service: {} frames dropped, {} workers rejected, {} workers joined, {} lost, {} "
+                 "tasks re-dispatched, {} late results",
+                 service.stats().dropped_frames, service.stats().rejected_workers,
+                 counters.workers_joined, counters.workers_lost, counters.redispatched,
+                 counters.late_results);
     service.shutdown_workers("run complete");
     if (pool) pool->stop(std::chrono::milliseconds(3000));
     std::printf("done: %u generations, %llu evaluations.\nresults: %s\n  archive: %s\n  history: %s\n",
