@@ -9,6 +9,7 @@ add_custom_command(
 
 add_library(longjump_common STATIC
   config.cpp
+  config_files.cpp
   envelope.cpp
   genome.cpp
   logging.cpp

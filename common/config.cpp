@@ -109,6 +109,42 @@ void fill_service_defaults(v1::ServiceConfig& s) {
   check_range<std::uint32_t>("service.checkpoints_kept", s.checkpoints_kept(), 1, 1000);
 }
 
+// Defaults of the parts of a longjump config that have them. The body itself (segments, joints,
+// muscles) has none: it comes from a preset, where every number carries its source.
+void fill_longjump_defaults(RunConfig& c) {
+  auto* body = c.mutable_body();
+  if (body->segments_size() == 0 || body->muscles_size() == 0) {
+    fail("body", "without segments or muscles",
+         "a full musculoskeletal model, as in the paper-case1 preset");
+  }
+  if (!body->has_gravity_mps2()) body->set_gravity_mps2(9.81);
+  if (body->takeoff_velocity_mps_size() == 0) {
+    body->add_takeoff_velocity_mps(8.53);
+    body->add_takeoff_velocity_mps(3.52);
+  }
+  if (!body->has_takeoff_root_angle_deg()) body->set_takeoff_root_angle_deg(0.0);
+  auto* mm = body->mutable_muscle_model();
+  if (!mm->has_specific_tension_n_per_cm2()) mm->set_specific_tension_n_per_cm2(61.0);
+  if (!mm->has_fl_width()) mm->set_fl_width(0.45);
+  if (!mm->has_fv_hill_a()) mm->set_fv_hill_a(0.25);
+  if (!mm->has_v_max_lopt_per_s()) mm->set_v_max_lopt_per_s(10.0);
+  if (!mm->has_eccentric_plateau()) mm->set_eccentric_plateau(1.5);
+  if (!mm->has_eccentric_slope_ratio()) mm->set_eccentric_slope_ratio(2.0);
+  if (!mm->has_activation_dynamics()) mm->set_activation_dynamics(false);
+  if (!mm->has_activation_time_constant_s()) mm->set_activation_time_constant_s(0.01);
+  if (!mm->has_deactivation_time_constant_s()) mm->set_deactivation_time_constant_s(0.04);
+  auto* sim = c.mutable_simulation();
+  if (!sim->has_duration_s()) sim->set_duration_s(1.2);
+  if (!sim->has_body_dt_s()) sim->set_body_dt_s(1e-4);
+  if (!sim->has_baumgarte_alpha_per_s()) sim->set_baumgarte_alpha_per_s(10.0);
+  if (!sim->has_baumgarte_beta_per_s()) sim->set_baumgarte_beta_per_s(10.0);
+  if (!sim->has_max_joint_separation_m()) sim->set_max_joint_separation_m(1e-3);
+  if (!sim->has_control_spacing_s()) sim->set_control_spacing_s(0.2);
+  if (!sim->has_trace_interval_s()) sim->set_trace_interval_s(0.005);
+  check_range("simulation.duration_s", sim->duration_s(), 1e-3, 60.0);
+  check_range("simulation.control_spacing_s", sim->control_spacing_s(), 1e-3, sim->duration_s());
+}
+
 // Parses a mutation rate "1/L" or a decimal in [0, 1]; returns NaN for "1/L".
 double parse_mutation_rate(const std::string& text) {
   if (text == "1/L") return std::nan("");
@@ -186,6 +222,9 @@ RunConfig make_effective(const RunConfig& layered) {
            "problem longjump");
     }
     if (c.has_sand()) fail("sand", "set", "no sand section for problem " + problem);
+    if (c.has_body() || c.has_simulation()) {
+      fail(c.has_body() ? "body" : "simulation", "set", "none for problem " + problem);
+    }
   } else {
     if (c.objectives_size() == 0) {
       c.add_objectives(v1::DISTANCE);
@@ -202,6 +241,7 @@ RunConfig make_effective(const RunConfig& layered) {
       fail("benchmark_delay_ms", std::to_string(c.benchmark_delay_ms()),
            "0 for problem longjump (the delay stands in for a simulation)");
     }
+    fill_longjump_defaults(c);
     auto* sand = c.mutable_sand();
     if (!sand->has_mode()) sand->set_mode(v1::FLOATING);
     if (sand->mode() == v1::SAND_MODE_UNSPECIFIED) fail("sand.mode", "unspecified", "FLOATING, FULL, NONE");

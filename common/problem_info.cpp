@@ -1,11 +1,9 @@
 #include "common/problem_info.hpp"
 
+#include <cmath>
+
 namespace longjump {
 namespace {
-
-// The paper's genome: 19 muscles, each with 7 control points at t = 0, 0.2, ..., 1.2 s.
-constexpr std::size_t kLongjumpMuscles = 19;
-constexpr std::size_t kLongjumpControlPoints = 7;
 
 std::size_t benchmark_genes(v1::Problem p) {
   switch (p) {
@@ -25,7 +23,11 @@ ProblemInfo problem_info(const RunConfig& effective) {
   ProblemInfo info;
   info.layout.bits_per_gene = effective.bits_per_gene();
   if (effective.problem() == v1::LONGJUMP) {
-    info.layout.genes = kLongjumpMuscles * kLongjumpControlPoints;
+    // One gene per control point of every muscle (paper: 19 x 7 at t = 0, 0.2, ..., 1.2 s).
+    const auto& sim = effective.simulation();
+    const auto points =
+        static_cast<std::size_t>(std::llround(sim.duration_s() / sim.control_spacing_s())) + 1;
+    info.layout.genes = static_cast<std::size_t>(effective.body().muscles_size()) * points;
     for (const int o : effective.objectives()) {
       switch (o) {
         case v1::DISTANCE:

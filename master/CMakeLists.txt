@@ -19,7 +19,7 @@ target_link_libraries(longjump_master PUBLIC longjump_spea2 longjump_common)
 longjump_target_warnings(longjump_master)
 
 add_executable(longjump-master main.cpp)
-target_link_libraries(longjump-master PRIVATE longjump_master CLI11::CLI11)
+target_link_libraries(longjump-master PRIVATE longjump_master longjump_worker CLI11::CLI11)
 longjump_target_warnings(longjump-master)
 # The embedded mode spawns the worker from the same bin/ directory.
 add_dependencies(longjump-master longjump-worker)

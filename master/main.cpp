@@ -8,7 +8,6 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cstdint>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <spdlog/spdlog.h>
@@ -17,9 +16,11 @@
 #include <thread>
 
 #include "common/config.hpp"
+#include "common/config_files.hpp"
 #include "common/logging.hpp"
 #include "master/checkpoint_store.hpp"
 #include "master/run_driver.hpp"
+#include "worker/evaluator.hpp"
 
 namespace {
 
@@ -34,14 +35,6 @@ void install_signal_handlers() {
   sigaction(SIGTERM, &action, nullptr);
   sigaction(SIGINT, &action, nullptr);
   signal(SIGPIPE, SIG_IGN);
-}
-
-std::string read_config_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw longjump::ConfigError("--config " + path + ": cannot be read (no such file, or no permission)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 std::uint32_t to_u32(const std::string& field, std::int64_t value) {
@@ -133,16 +126,11 @@ int main(int argc, char** argv) {
 
   try {
     longjump::setup_logging("master", log_level);
-    longjump::RunConfig file_layer;
-    if (!config_path.empty()) file_layer = longjump::parse_textproto(read_config_file(config_path), config_path);
-    const longjump::RunConfig flag_layer = flags.to_layer();
-    longjump::RunConfig problem_hint = file_layer;
-    longjump::overlay(problem_hint, flag_layer);
-    if (preset.empty()) preset = longjump::default_preset_for(problem_hint);
-    longjump::RunConfig layered = longjump::load_preset(preset);
-    longjump::overlay(layered, file_layer);
-    longjump::overlay(layered, flag_layer);
-    const longjump::RunConfig effective = longjump::make_effective(layered);
+    const longjump::ResolvedConfig resolved =
+        longjump::resolve_config({preset, config_path, flags.to_layer()});
+    const longjump::RunConfig& effective = resolved.effective;
+    longjump::validate_problem(effective);  // builds the model: every bad number is found now
+    preset = resolved.preset;
 
     if (local_workers == 0 && bind.empty()) {
       throw longjump::ConfigError(

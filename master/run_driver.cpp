@@ -323,11 +323,6 @@ class Run {
 }  // namespace
 
 int run_optimisation(const RunConfig& effective, const RunOptions& options) {
-  if (effective.problem() == v1::LONGJUMP) {
-    throw RunError(
-        "problem = longjump is not available in this build yet: the musculoskeletal body and the "
-        "sand pit come with issues 3 and 4 (available now: zdt1, zdt2, zdt3, zdt4, zdt6, dtlz2)");
-  }
   Run run(effective, options);
   return run.execute();
 }

@@ -1,17 +1,27 @@
-# The simulation library: no I/O (the benchmark problems now, the body and the sand later).
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+# The simulation library: no I/O. Benchmark problems, and the musculoskeletal body.
 add_library(longjump_sim STATIC
-  sim/benchmark_problems.cpp)
+  sim/activation_spline.cpp
+  sim/benchmark_problems.cpp
+  sim/body_model.cpp
+  sim/body_state.cpp
+  sim/flight.cpp
+  sim/multibody.cpp
+  sim/muscle.cpp)
 target_include_directories(longjump_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(longjump_sim PUBLIC longjump_proto)
+target_link_libraries(longjump_sim PUBLIC longjump_common Eigen3::Eigen)
 longjump_target_warnings(longjump_sim)
 
-# The worker service: evaluators, threads, the DEALER loop.
+# The worker service: evaluators, threads, the DEALER loop, and the simulate command's files.
 add_library(longjump_worker STATIC
   evaluator.cpp
   evaluation_pool.cpp
+  simulate_command.cpp
+  sto_writer.cpp
   worker_service.cpp)
 target_include_directories(longjump_worker PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(longjump_worker PUBLIC longjump_sim longjump_common)
+target_link_libraries(longjump_worker PUBLIC longjump_sim longjump_common nlohmann_json::nlohmann_json)
 longjump_target_warnings(longjump_worker)
 
 add_executable(longjump-worker main.cpp)

@@ -7,6 +7,8 @@
 #include "common/genome.hpp"
 #include "common/problem_info.hpp"
 #include "worker/sim/benchmark_problems.hpp"
+#include "worker/sim/body_model.hpp"
+#include "worker/sim/flight.hpp"
 
 namespace longjump {
 namespace {
@@ -39,16 +41,61 @@ class BenchmarkEvaluator final : public Evaluator {
   std::chrono::milliseconds delay_;
 };
 
+// The long jump: the model is built once; each evaluation decodes the genome into activation
+// splines and simulates from take-off.
+class LongjumpEvaluator final : public Evaluator {
+ public:
+  explicit LongjumpEvaluator(const RunConfig& effective)
+      : model_(sim::build_body_model(effective)),
+        layout_(problem_info(effective).layout),
+        objectives_(effective.objectives().begin(), effective.objectives().end()) {}
+
+  EvaluationOutcome evaluate(std::string_view packed_genome) const override {
+    EvaluationOutcome out;
+    try {
+      const Bits bits = unpack_bits(packed_genome, layout_.total_bits());
+      const sim::Controls controls =
+          sim::controls_from_genes(model_, decode_unit_genes(bits, layout_));
+      const sim::FlightOutcome flight = sim::simulate_flight(model_, controls, {});
+      out.counters.set_steps(flight.steps);
+      if (!flight.ok) {
+        out.error = flight.error;
+        return out;
+      }
+      if (!flight.touched_down) {
+        out.error = "the body never reached the sand surface within simulation.duration_s";
+        return out;
+      }
+      for (const int o : objectives_) {
+        out.objectives.push_back(o == v1::DISTANCE ? flight.distance_m
+                                 : o == v1::EFFORT ? flight.effort
+                                                   : flight.peak_joint_load_N);
+      }
+      out.ok = true;
+    } catch (const std::exception& e) {
+      out.error = e.what();
+    }
+    return out;
+  }
+
+ private:
+  sim::BodyModel model_;
+  GenomeLayout layout_;
+  std::vector<int> objectives_;
+};
+
 }  // namespace
 
 std::unique_ptr<Evaluator> make_evaluator(const RunConfig& effective) {
-  if (effective.problem() == v1::LONGJUMP) {
-    throw ConfigError(
-        "problem = longjump is not available in this build yet: the musculoskeletal body and "
-        "the sand pit come with issues 3 and 4 (available now: zdt1, zdt2, zdt3, zdt4, zdt6, "
-        "dtlz2)");
+  if (effective.problem() != v1::LONGJUMP) return std::make_unique<BenchmarkEvaluator>(effective);
+  if (effective.sand().mode() != v1::NONE) {
+    throw ConfigError("sand.mode = " + v1::SandMode_Name(effective.sand().mode()) +
+                      " needs the DEM sand pit, which is not in this build yet (issue 4); "
+                      "allowed now: NONE (flag --sand none), which simulates the flight only");
   }
-  return std::make_unique<BenchmarkEvaluator>(effective);
+  return std::make_unique<LongjumpEvaluator>(effective);
 }
+
+void validate_problem(const RunConfig& effective) { make_evaluator(effective); }
 
 }  // namespace longjump

@@ -29,8 +29,11 @@ class Evaluator {
   virtual EvaluationOutcome evaluate(std::string_view packed_genome) const = 0;
 };
 
-/// Builds the evaluator of an effective config. Throws ConfigError if this build cannot evaluate
-/// the problem.
+/// Builds the evaluator of an effective config (for longjump: the whole model, validating every
+/// number). Throws ConfigError if the config is invalid or this build cannot evaluate it.
 std::unique_ptr<Evaluator> make_evaluator(const RunConfig& effective);
+
+/// Throws what make_evaluator would throw; the master calls it before it starts anything.
+void validate_problem(const RunConfig& effective);
 
 }  // namespace longjump

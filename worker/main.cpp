@@ -1,6 +1,6 @@
 // longjump-worker: a stateless evaluation process (DESIGN.md §2).
 //   longjump-worker --connect ENDPOINT [--slots N]
-//   longjump-worker simulate ...      (one evaluation with full traces; comes with issue 3)
+//   longjump-worker simulate [--config F] [--preset P] (--genome HEX | --zero | --constant A) --out D
 #include <signal.h>
 #include <sys/prctl.h>
 #include <unistd.h>
@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "common/logging.hpp"
+#include "worker/simulate_command.hpp"
 #include "worker/worker_service.hpp"
 
 namespace {
@@ -53,8 +54,18 @@ int main(int argc, char** argv) {
       ->default_val(1);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->default_val("info");
-  auto* simulate = app.add_subcommand("simulate", "one evaluation with full traces");
-  simulate->allow_extras();
+  auto* simulate = app.add_subcommand("simulate", "one evaluation with full traces (.sto files)");
+  longjump::SimulateOptions sim;
+  std::string sand;
+  double constant = 0;
+  simulate->add_option("--config", sim.config.config_path, "config file (protobuf text format)");
+  simulate->add_option("--preset", sim.config.preset, "preset to start from (default paper-case1)");
+  auto* sand_option = simulate->add_option("--sand", sand, "sand.mode: floating, full, none");
+  simulate->add_option("--genome", sim.genome_hex_file, "file holding the genome in hex (archive.csv's genome)");
+  simulate->add_flag("--zero", sim.zero, "every muscle activation zero");
+  auto* constant_option =
+      simulate->add_option("--constant", constant, "every muscle activation at A (0 to 1)");
+  simulate->add_option("--out", sim.out_dir, "output directory")->required();
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -64,9 +75,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (simulate->parsed()) {
-    std::cerr << "longjump-worker simulate: the long-jump simulation is not in this build yet "
-                 "(issue 3)\n";
-    return 2;
+    try {
+      if (sand_option->count() > 0) sim.config.flags.mutable_sand()->set_mode(longjump::parse_sand_mode(sand));
+      if (constant_option->count() > 0) sim.constant = constant;
+      return longjump::run_simulate(sim);
+    } catch (const std::exception& e) {
+      std::cerr << "longjump-worker simulate: error: " << e.what() << "\n";
+      return 2;
+    }
   }
   if (options.connect_endpoint.empty()) {
     std::cerr << "longjump-worker: --connect ENDPOINT is required (e.g. tcp://127.0.0.1:5555)\n"

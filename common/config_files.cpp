@@ -1,0 +1,35 @@
+#include "common/config_files.hpp"
+
+#include <fstream>
+#include <sstream>
+
+namespace longjump {
+namespace {
+
+std::string read_config_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("--config " + path + ": cannot be read (no such file, or no permission)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+ResolvedConfig resolve_config(const ConfigSources& sources) {
+  RunConfig file_layer;
+  if (!sources.config_path.empty()) {
+    file_layer = parse_textproto(read_config_file(sources.config_path), sources.config_path);
+  }
+  RunConfig problem_hint = file_layer;
+  overlay(problem_hint, sources.flags);
+  ResolvedConfig resolved;
+  resolved.preset = sources.preset.empty() ? default_preset_for(problem_hint) : sources.preset;
+  RunConfig layered = load_preset(resolved.preset);
+  overlay(layered, file_layer);
+  overlay(layered, sources.flags);
+  resolved.effective = make_effective(layered);
+  return resolved;
+}
+
+}  // namespace longjump

@@ -1,0 +1,98 @@
+// The immutable musculoskeletal model (MuJoCo's mjModel): segments, joints, muscles and the
+// take-off state, built once from a RunConfig and shared read-only by every evaluation.
+//
+// Coordinates are maximal: each segment i has q = (x, y, phi), its centre of mass and its angle,
+// phi = 0 in the rest posture (upright standing, PARAMETERS.md). The segment's axis points along
+// rest_direction + phi. Joints are revolute constraints between a point of the parent and a point
+// of the child; the joint angle is phi_child - phi_parent.
+//
+// Must never: hold per-evaluation state, or do I/O. Construction validates every number and
+// throws ConfigError naming the field.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "common/config.hpp"
+#include "worker/sim/muscle.hpp"
+
+namespace longjump::sim {
+
+struct Vec2 {
+  double x = 0;
+  double y = 0;
+};
+
+struct Segment {
+  std::string name;
+  double mass_kg = 0;
+  double inertia_kg_m2 = 0;
+  double length_m = 0;
+  double com_from_proximal_m = 0;
+  double rest_direction_rad = 0;
+  double capsule_radius_m = 0;
+};
+
+struct Joint {
+  std::string name;
+  int parent = 0;             // segment index
+  int child = 0;              // segment index
+  Vec2 parent_point_m;        // local (along, across) from the parent's centre of mass
+  Vec2 child_point_m;         // local (along, across) from the child's centre of mass
+  double min_rad = 0;
+  double max_rad = 0;
+  double stiffness_Nm_per_rad = 0;
+  double damping_Nms_per_rad = 0;
+  double takeoff_rad = 0;
+  int axial_segment = 0;      // segment whose long axis defines the axial joint force (J3)
+};
+
+struct Muscle {
+  std::string name;
+  MuscleParams params;
+  std::vector<double> moment_arm_m;  // one per joint
+};
+
+struct BodyModel {
+  std::vector<Segment> segments;
+  std::vector<Joint> joints;       // parents before children (tree order from the root)
+  std::vector<Muscle> muscles;
+  MuscleCurves curves;
+  bool activation_dynamics = false;
+  double activation_tau_s = 0.01;
+  double deactivation_tau_s = 0.04;
+  double gravity_mps2 = 9.81;
+
+  double takeoff_root_angle_rad = 0;
+  Vec2 takeoff_velocity_mps;
+  int anchor_segment = 0;
+  Vec2 anchor_point_m;
+
+  double duration_s = 1.2;
+  double body_dt_s = 1e-4;
+  double baumgarte_alpha_per_s = 0;
+  double baumgarte_beta_per_s = 0;
+  double max_joint_separation_m = 1e-3;
+  double control_spacing_s = 0.2;
+  double trace_interval_s = 0.005;
+
+  std::size_t dof() const { return 3 * segments.size(); }
+  std::size_t control_points_per_muscle() const {
+    return static_cast<std::size_t>(duration_s / control_spacing_s + 0.5) + 1;
+  }
+  int segment_index(const std::string& name) const;  // -1 if none
+  int joint_index(const std::string& name) const;    // -1 if none
+};
+
+/// Builds and validates the model of an effective longjump config.
+BodyModel build_body_model(const RunConfig& effective);
+
+/// A point's world position, given the segment's coordinates (x, y, phi) and its local point.
+Vec2 world_point(const Segment& segment, const double* q_segment, const Vec2& local);
+
+/// The take-off posture: coordinates q (3 per segment) with every joint at its take-off angle, the
+/// root at its take-off angle, and the anchor point at the origin.
+std::vector<double> takeoff_positions(const BodyModel& model);
+
+}  // namespace longjump::sim

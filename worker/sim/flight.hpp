@@ -1,0 +1,100 @@
+// One evaluation of the body from take-off: fourth-order Runge-Kutta on the constrained
+// multibody system driven by the muscles (paper Fig. 2), with the objectives of DESIGN.md §1
+// computed on the way. The sand is not here: this is the flight, and a body point "lands" where
+// it first crosses the sand surface y = 0.
+//
+// Must never: do I/O, allocate inside the step loop, or throw on a diverging state (that is a
+// FAILED outcome with a reason).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "worker/sim/activation_spline.hpp"
+#include "worker/sim/body_model.hpp"
+#include "worker/sim/body_state.hpp"
+#include "worker/sim/multibody.hpp"
+
+namespace longjump::sim {
+
+/// The excitation of every muscle over time: one spline per muscle.
+struct Controls {
+  std::vector<ActivationSpline> splines;
+};
+
+/// Genes in [0, 1], muscle-major (muscle i, control point k at i * points + k), as decoded from
+/// the genome. Throws std::invalid_argument on a wrong count.
+Controls controls_from_genes(const BodyModel& model, std::span<const double> genes);
+/// Every muscle at the same constant excitation (`simulate --zero`, `--constant A`).
+Controls constant_controls(const BodyModel& model, double excitation);
+
+/// Time series recorded on request (simulate); empty vectors cost nothing.
+struct FlightTrace {
+  std::vector<double> time_s;
+  std::vector<std::vector<double>> q;                  // per sample: 3 per segment
+  std::vector<std::vector<double>> joint_angle_rad;    // per sample: per joint
+  std::vector<Vec2> com_m;
+  std::vector<std::vector<double>> activation;         // per sample: per muscle
+  std::vector<std::vector<double>> muscle_force_N;     // per sample: per muscle
+  std::vector<std::vector<double>> reaction_N;         // per sample: 2 per joint (on the parent)
+  std::vector<std::vector<double>> axial_N;            // per sample: per joint, compressive > 0
+};
+
+struct FlightOptions {
+  bool baumgarte = true;          // off only in tests that show the drift
+  FlightTrace* trace = nullptr;   // record a trace every model.trace_interval_s
+};
+
+struct FlightOutcome {
+  bool ok = false;
+  std::string error;                  // why not ok
+  bool touched_down = false;          // some body point crossed y = 0 going down
+  double first_contact_time_s = 0;    // first crossing, interpolated within the step
+  double first_contact_x_m = 0;
+  double distance_m = 0;              // J1 without sand: smallest x of any downward crossing
+  double effort = 0;                  // J2: (1/t_f) integral of sum a_i^2 dt
+  double peak_joint_load_N = 0;       // J3: largest axial compressive force at hip, knee, ankle
+                                      //     after the first contact
+  std::uint64_t steps = 0;
+  double max_joint_separation_m = 0;  // largest constraint violation seen
+  BodyState final_state;
+};
+
+/// The axial (compressive positive) force of joint j along its axial segment's long axis, from the
+/// reaction lambda_j (force on the parent).
+double axial_joint_force(const BodyModel& model, const std::vector<double>& q,
+                         const std::vector<double>& reaction_N, std::size_t joint);
+
+/// Integrates state by one RK4 step; the `*_` fields of the state describe the step's start.
+class BodyIntegrator {
+ public:
+  BodyIntegrator(const BodyModel& model, const Controls& controls, bool baumgarte);
+  /// Returns false when the constraint system became singular.
+  bool step(BodyState& state, double dt_s);
+  /// Fills the derived fields of `state` (angles, torques, forces, reactions) at its time.
+  bool evaluate(BodyState& state);
+  /// The largest joint separation of the state (constraint drift).
+  double max_separation(const BodyState& state) const { return solver_.max_separation(state.q.data()); }
+
+ private:
+  bool derivative(double t_s, const std::vector<double>& y, std::vector<double>& dy,
+                  BodyState* record);
+  void pack(const BodyState& s, std::vector<double>& y) const;
+  void unpack(const std::vector<double>& y, BodyState& s) const;
+
+  const BodyModel& model_;
+  const Controls& controls_;
+  bool baumgarte_;
+  ConstraintSolver solver_;
+  std::size_t n_;  // dof
+  std::size_t na_; // muscles with activation dynamics, else 0
+  std::vector<double> y_, k1_, k2_, k3_, k4_, tmp_;
+  std::vector<double> applied_, qdd_, lambda_, theta_, theta_dot_, theta_rest_, activation_;
+};
+
+FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
+                              const FlightOptions& options);
+
+}  // namespace longjump::sim

@@ -1,0 +1,144 @@
+#include "worker/simulate_command.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "common/genome.hpp"
+#include "common/problem_info.hpp"
+#include "worker/evaluator.hpp"
+#include "worker/sim/flight.hpp"
+#include "worker/sto_writer.hpp"
+
+namespace longjump {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+sim::Controls controls_for(const SimulateOptions& options, const RunConfig& effective,
+                           const sim::BodyModel& model) {
+  const int chosen = (options.zero ? 1 : 0) + (options.constant ? 1 : 0) +
+                     (options.genome_hex_file.empty() ? 0 : 1);
+  if (chosen != 1) throw ConfigError("simulate needs exactly one of --genome HEXFILE, --zero, --constant A");
+  if (options.zero) return sim::constant_controls(model, 0.0);
+  if (options.constant) {
+    if (!(*options.constant >= 0.0 && *options.constant <= 1.0)) {
+      throw ConfigError("--constant = " + std::to_string(*options.constant) +
+                        " is not allowed (allowed: 0 to 1)");
+    }
+    return sim::constant_controls(model, *options.constant);
+  }
+  std::ifstream in(options.genome_hex_file);
+  if (!in) throw ConfigError("--genome " + options.genome_hex_file + ": cannot be read");
+  std::string hex, token;
+  while (in >> token) hex += token;  // whitespace and line breaks are allowed
+  const GenomeLayout layout = problem_info(effective).layout;
+  try {
+    const Bits bits = unpack_bits(from_hex(hex), layout.total_bits());
+    return sim::controls_from_genes(model, decode_unit_genes(bits, layout));
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError("--genome " + options.genome_hex_file + ": " + e.what());
+  }
+}
+
+StoTable motion_table(const sim::BodyModel& model, const sim::FlightTrace& trace) {
+  StoTable t{"motion", true, {}, trace.time_s, {}};
+  for (const auto& s : model.segments) {
+    for (const char* c : {"_x", "_y", "_angle"}) t.labels.push_back(s.name + c);
+  }
+  for (const auto& j : model.joints) t.labels.push_back(j.name + "_angle");
+  t.labels.insert(t.labels.end(), {"com_x", "com_y"});
+  for (std::size_t r = 0; r < trace.time_s.size(); ++r) {
+    std::vector<double> row;
+    for (std::size_t i = 0; i < model.segments.size(); ++i) {
+      row.push_back(trace.q[r][3 * i]);
+      row.push_back(trace.q[r][3 * i + 1]);
+      row.push_back((model.segments[i].rest_direction_rad + trace.q[r][3 * i + 2]) * kRadToDeg);
+    }
+    for (const double a : trace.joint_angle_rad[r]) row.push_back(a * kRadToDeg);
+    row.push_back(trace.com_m[r].x);
+    row.push_back(trace.com_m[r].y);
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+StoTable activation_table(const sim::BodyModel& model, const sim::FlightTrace& trace) {
+  StoTable t{"activations", false, {}, trace.time_s, trace.activation};
+  for (const auto& m : model.muscles) t.labels.push_back(m.name);
+  return t;
+}
+
+StoTable joint_force_table(const sim::BodyModel& model, const sim::FlightTrace& trace) {
+  StoTable t{"joint_forces", false, {}, trace.time_s, {}};
+  for (const auto& j : model.joints) {
+    for (const char* c : {"_fx", "_fy", "_axial"}) t.labels.push_back(j.name + c);
+  }
+  for (std::size_t r = 0; r < trace.time_s.size(); ++r) {
+    std::vector<double> row;
+    for (std::size_t j = 0; j < model.joints.size(); ++j) {
+      // The force on the child (distal) segment from the parent: -lambda.
+      row.push_back(-trace.reaction_N[r][2 * j]);
+      row.push_back(-trace.reaction_N[r][2 * j + 1]);
+      row.push_back(trace.axial_N[r][j]);
+    }
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+}  // namespace
+
+int run_simulate(const SimulateOptions& options) {
+  if (options.out_dir.empty()) throw ConfigError("simulate needs --out DIR");
+  const ResolvedConfig resolved = resolve_config(options.config);
+  const RunConfig& effective = resolved.effective;
+  if (effective.problem() != v1::LONGJUMP) {
+    throw ConfigError("simulate: problem = " + problem_name(effective.problem()) +
+                      " is not allowed (allowed: longjump)");
+  }
+  validate_problem(effective);
+  const sim::BodyModel model = sim::build_body_model(effective);
+  const sim::Controls controls = controls_for(options, effective, model);
+
+  sim::FlightTrace trace;
+  const auto start = std::chrono::steady_clock::now();
+  const sim::FlightOutcome flight = sim::simulate_flight(model, controls, {true, &trace});
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::filesystem::create_directories(options.out_dir);
+  write_sto(options.out_dir / "motion.sto", motion_table(model, trace));
+  write_sto(options.out_dir / "activations.sto", activation_table(model, trace));
+  write_sto(options.out_dir / "joint_forces.sto", joint_force_table(model, trace));
+
+  nlohmann::ordered_json j;
+  j["status"] = flight.ok ? "OK" : "FAILED";
+  j["error"] = flight.error;
+  nlohmann::ordered_json objectives = nlohmann::ordered_json::object();
+  const ProblemInfo info = problem_info(effective);
+  for (int i = 0; i < effective.objectives_size(); ++i) {
+    const int o = effective.objectives(i);
+    objectives[info.objective_columns[static_cast<std::size_t>(i)]] =
+        o == v1::DISTANCE ? flight.distance_m : o == v1::EFFORT ? flight.effort : flight.peak_joint_load_N;
+  }
+  j["objectives"] = objectives;
+  j["first_contact"] = {{"touched_down", flight.touched_down},
+                        {"time_s", flight.first_contact_time_s},
+                        {"x_m", flight.first_contact_x_m}};
+  j["max_joint_separation_m"] = flight.max_joint_separation_m;
+  j["counters"] = {{"steps", flight.steps}, {"particle_steps", 0}, {"contacts", 0}, {"wall_s", wall_s}};
+  std::ofstream(options.out_dir / "objectives.json") << j.dump(2) << "\n";
+
+  std::printf("%s: first contact at t = %.4f s, x = %.4f m; effort %.6g; %llu steps in %.3f s\n"
+              "results: %s (motion.sto, activations.sto, joint_forces.sto, objectives.json)\n",
+              flight.ok ? "OK" : ("FAILED (" + flight.error + ")").c_str(), flight.first_contact_time_s,
+              flight.first_contact_x_m, flight.effort, static_cast<unsigned long long>(flight.steps),
+              wall_s, options.out_dir.c_str());
+  return flight.ok ? 0 : 1;
+}
+
+}  // namespace longjump

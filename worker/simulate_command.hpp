@@ -1,0 +1,27 @@
+// `longjump-worker simulate`: one evaluation with full traces, written as OpenSim .sto files and
+// objectives.json (DESIGN.md §4), for looking at a motion rather than optimising it.
+//
+// Must never: change what an evaluation computes (it runs the same simulation as a Task).
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "common/config_files.hpp"
+
+namespace longjump {
+
+struct SimulateOptions {
+  ConfigSources config;
+  std::string genome_hex_file;       // --genome
+  bool zero = false;                 // --zero
+  std::optional<double> constant;    // --constant A
+  std::filesystem::path out_dir;     // --out
+};
+
+/// Runs and writes the files; returns the exit code (0 OK, 1 the simulation FAILED). Throws
+/// ConfigError / std::invalid_argument on bad input before anything is written.
+int run_simulate(const SimulateOptions& options);
+
+}  // namespace longjump
