@@ -7,3 +7,4 @@ longjump_test(test_checkpoint LABEL unit SOURCES test_checkpoint.cpp LIBS longju
 longjump_test(test_envelope LABEL unit SOURCES test_envelope.cpp LIBS longjump_master)
 longjump_test(test_benchmark_problems LABEL unit SOURCES test_benchmark_problems.cpp LIBS longjump_sim)
 longjump_test(test_muscle LABEL unit SOURCES test_muscle.cpp test_activation_spline.cpp LIBS longjump_sim)
+longjump_test(test_body LABEL unit SOURCES test_body.cpp LIBS longjump_sim)

@@ -34,9 +34,12 @@ struct Segment {
   double capsule_radius_m = 0;
 };
 
+/// A joint parent that is the fixed world rather than a segment.
+inline constexpr int kWorld = -1;
+
 struct Joint {
   std::string name;
-  int parent = 0;             // segment index
+  int parent = 0;             // segment index, or kWorld
   int child = 0;              // segment index
   Vec2 parent_point_m;        // local (along, across) from the parent's centre of mass
   Vec2 child_point_m;         // local (along, across) from the child's centre of mass

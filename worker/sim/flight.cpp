@@ -118,8 +118,9 @@ bool BodyIntegrator::derivative(double t_s, const std::vector<double>& y, std::v
   const double* v = y.data() + n_;
   const auto& joints = model_.joints;
   for (std::size_t j = 0; j < joints.size(); ++j) {
-    theta_[j] = q[3 * joints[j].child + 2] - q[3 * joints[j].parent + 2];
-    theta_dot_[j] = v[3 * joints[j].child + 2] - v[3 * joints[j].parent + 2];
+    const bool world = joints[j].parent == kWorld;  // the world does not turn
+    theta_[j] = q[3 * joints[j].child + 2] - (world ? 0.0 : q[3 * joints[j].parent + 2]);
+    theta_dot_[j] = v[3 * joints[j].child + 2] - (world ? 0.0 : v[3 * joints[j].parent + 2]);
   }
   // Joint torques: passive resistance (eq. 5) plus muscles (eq. 9).
   std::fill(applied_.begin(), applied_.end(), 0.0);
@@ -139,7 +140,7 @@ bool BodyIntegrator::derivative(double t_s, const std::vector<double>& y, std::v
     double torque = passive_joint_torque(theta_[j], theta_dot_[j], joint.min_rad, joint.max_rad,
                                          joint.stiffness_Nm_per_rad, joint.damping_Nms_per_rad);
     applied_[3 * joint.child + 2] += torque;
-    applied_[3 * joint.parent + 2] -= torque;
+    if (joint.parent != kWorld) applied_[3 * joint.parent + 2] -= torque;
     if (record) record->joint_torque_Nm[j] = torque;
   }
   for (std::size_t i = 0; i < model_.muscles.size(); ++i) {
@@ -154,7 +155,7 @@ bool BodyIntegrator::derivative(double t_s, const std::vector<double>& y, std::v
         const double torque = muscle.moment_arm_m[j] * force;
         if (torque == 0) continue;
         applied_[3 * joints[j].child + 2] += torque;
-        applied_[3 * joints[j].parent + 2] -= torque;
+        if (joints[j].parent != kWorld) applied_[3 * joints[j].parent + 2] -= torque;
         if (record) record->joint_torque_Nm[j] += torque;
       }
     }

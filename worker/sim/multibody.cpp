@@ -31,8 +31,11 @@ bool ConstraintSolver::accelerations(const double* q, const double* v, const dou
   const std::size_t nj = joints.size();
   for (std::size_t j = 0; j < nj; ++j) {
     const Joint& joint = joints[j];
-    lever_parent_[j] = rotate(segments[joint.parent].rest_direction_rad + q[3 * joint.parent + 2],
-                              joint.parent_point_m);
+    // A world joint's "lever" is its fixed world point: the parent terms below then vanish.
+    lever_parent_[j] = joint.parent == kWorld
+                           ? joint.parent_point_m
+                           : rotate(segments[joint.parent].rest_direction_rad + q[3 * joint.parent + 2],
+                                    joint.parent_point_m);
     lever_child_[j] = rotate(segments[joint.child].rest_direction_rad + q[3 * joint.child + 2],
                              joint.child_point_m);
   }
@@ -45,7 +48,7 @@ bool ConstraintSolver::accelerations(const double* q, const double* v, const dou
       const Joint& b = joints[k];
       double block[2][2] = {{0, 0}, {0, 0}};
       for (const int s : {a.parent, a.child}) {
-        if (s != b.parent && s != b.child) continue;
+        if (s == kWorld || (s != b.parent && s != b.child)) continue;
         const double sign_a = s == a.parent ? 1.0 : -1.0;
         const double sign_b = s == b.parent ? 1.0 : -1.0;
         const Vec2 pa = perp(s == a.parent ? lever_parent_[j] : lever_child_[j]);
@@ -74,11 +77,13 @@ bool ConstraintSolver::accelerations(const double* q, const double* v, const dou
   const double beta_sq = baumgarte ? model_.baumgarte_beta_per_s * model_.baumgarte_beta_per_s : 0.0;
   for (std::size_t j = 0; j < nj; ++j) {
     const Joint& joint = joints[j];
-    const double* qa = &q[3 * joint.parent];
+    static constexpr double kAtRest[3] = {0, 0, 0};
+    const bool world = joint.parent == kWorld;
+    const double* qa = world ? kAtRest : &q[3 * joint.parent];
     const double* qb = &q[3 * joint.child];
-    const double* va = &v[3 * joint.parent];
+    const double* va = world ? kAtRest : &v[3 * joint.parent];
     const double* vb = &v[3 * joint.child];
-    const double* Qa = &applied[3 * joint.parent];
+    const double* Qa = world ? kAtRest : &applied[3 * joint.parent];
     const double* Qb = &applied[3 * joint.child];
     const Vec2 u = lever_parent_[j];
     const Vec2 w = lever_child_[j];
@@ -89,9 +94,9 @@ bool ConstraintSolver::accelerations(const double* q, const double* v, const dou
                                va[1] + pu.y * va[2] - vb[1] - pw.y * vb[2]};
     const double wa2 = va[2] * va[2];
     const double wb2 = vb[2] * vb[2];
-    const double ma = segments[joint.parent].mass_kg;
+    const double ma = world ? 1.0 : segments[joint.parent].mass_kg;  // Qa = 0 there
     const double mb = segments[joint.child].mass_kg;
-    const double ia = segments[joint.parent].inertia_kg_m2;
+    const double ia = world ? 1.0 : segments[joint.parent].inertia_kg_m2;
     const double ib = segments[joint.child].inertia_kg_m2;
     const double jmq[2] = {Qa[0] / ma + pu.x * Qa[2] / ia - Qb[0] / mb - pw.x * Qb[2] / ib,
                            Qa[1] / ma + pu.y * Qa[2] / ia - Qb[1] / mb - pw.y * Qb[2] / ib};
@@ -119,11 +124,13 @@ bool ConstraintSolver::accelerations(const double* q, const double* v, const dou
     lambda[2 * j + 1] = ly;
     const Vec2 pu = perp(lever_parent_[j]);
     const Vec2 pw = perp(lever_child_[j]);
-    double* fa = &qdd[3 * joint.parent];
+    if (joint.parent != kWorld) {
+      double* fa = &qdd[3 * joint.parent];
+      fa[0] += lx;
+      fa[1] += ly;
+      fa[2] += pu.x * lx + pu.y * ly;
+    }
     double* fb = &qdd[3 * joint.child];
-    fa[0] += lx;
-    fa[1] += ly;
-    fa[2] += pu.x * lx + pu.y * ly;
     fb[0] -= lx;
     fb[1] -= ly;
     fb[2] -= pw.x * lx + pw.y * ly;
@@ -139,8 +146,14 @@ bool ConstraintSolver::accelerations(const double* q, const double* v, const dou
 double ConstraintSolver::max_separation(const double* q) const {
   const int j = worst_joint(q);
   if (j < 0) return 0.0;
+  return separation(q, static_cast<std::size_t>(j));
+}
+
+double ConstraintSolver::separation(const double* q, std::size_t j) const {
   const Joint& joint = model_.joints[j];
-  const Vec2 a = world_point(model_.segments[joint.parent], &q[3 * joint.parent], joint.parent_point_m);
+  const Vec2 a = joint.parent == kWorld
+                     ? joint.parent_point_m
+                     : world_point(model_.segments[joint.parent], &q[3 * joint.parent], joint.parent_point_m);
   const Vec2 b = world_point(model_.segments[joint.child], &q[3 * joint.child], joint.child_point_m);
   return std::hypot(a.x - b.x, a.y - b.y);
 }
@@ -149,10 +162,7 @@ int ConstraintSolver::worst_joint(const double* q) const {
   int worst = -1;
   double largest = -1;
   for (std::size_t j = 0; j < model_.joints.size(); ++j) {
-    const Joint& joint = model_.joints[j];
-    const Vec2 a = world_point(model_.segments[joint.parent], &q[3 * joint.parent], joint.parent_point_m);
-    const Vec2 b = world_point(model_.segments[joint.child], &q[3 * joint.child], joint.child_point_m);
-    const double d = std::hypot(a.x - b.x, a.y - b.y);
+    const double d = separation(q, j);
     if (!(d <= largest)) {  // NaN counts as the worst
       largest = d;
       worst = static_cast<int>(j);

@@ -12,7 +12,8 @@
 // through a segment they share) and factored by Cholesky. Then q'' = M^-1 (Q + J^T lambda).
 //
 // lambda_j is the force the joint applies to its parent at the joint point; the child feels
-// -lambda_j. These are the joint reaction forces.
+// -lambda_j. These are the joint reaction forces. A joint whose parent is kWorld pins its child's
+// point to the fixed world point parent_point_m (used to hang a body in tests).
 //
 // Must never: allocate after the workspace is built, or do I/O.
 #pragma once
@@ -38,6 +39,8 @@ class ConstraintSolver {
   double max_separation(const double* q) const;
   /// Index of the joint with the largest separation.
   int worst_joint(const double* q) const;
+  /// Distance between the two points of joint j.
+  double separation(const double* q, std::size_t j) const;
 
  private:
   const BodyModel& model_;

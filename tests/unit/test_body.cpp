@@ -1,0 +1,283 @@
+// The musculoskeletal body against physical laws: ballistic flight, conservation of angular
+// momentum and energy, constraint drift with and without Baumgarte, RK4's order, reaction forces.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+#include "common/config.hpp"
+#include "worker/sim/body_model.hpp"
+#include "worker/sim/body_state.hpp"
+#include "worker/sim/flight.hpp"
+#include "worker/sim/multibody.hpp"
+
+namespace longjump::sim {
+namespace {
+
+RunConfig paper_config(const std::function<void(RunConfig&)>& edit = {}) {
+  RunConfig c = load_preset("paper-case1");
+  c.mutable_sand()->set_mode(v1::NONE);
+  if (edit) edit(c);
+  return make_effective(c);
+}
+
+// No damping and no limit springs: with zero activation the body is then a free, conservative
+// system of rigid bodies.
+void passive_off(RunConfig& c) {
+  for (auto& j : *c.mutable_body()->mutable_joints()) {
+    j.set_damping_nms_per_rad(0);
+    j.set_limit_stiffness_nm_per_rad(0);
+  }
+}
+
+// Velocities consistent with the joints: each segment's own angular velocity `omega`, the root's
+// linear velocity `root_v`, and every child's linear velocity following from its joint.
+void set_consistent_velocity(const BodyModel& m, BodyState& s, Vec2 root_v,
+                             const std::vector<double>& omega) {
+  s.v[0] = root_v.x;
+  s.v[1] = root_v.y;
+  for (std::size_t i = 0; i < m.segments.size(); ++i) s.v[3 * i + 2] = omega[i];
+  for (const Joint& j : m.joints) {
+    const auto lever = [&](int seg, const Vec2& local) {
+      const double a = m.segments[seg].rest_direction_rad + s.q[3 * seg + 2];
+      return Vec2{local.x * std::cos(a) - local.y * std::sin(a), local.x * std::sin(a) + local.y * std::cos(a)};
+    };
+    const Vec2 u = lever(j.parent, j.parent_point_m);
+    const Vec2 w = lever(j.child, j.child_point_m);
+    const double wp = s.v[3 * j.parent + 2], wc = s.v[3 * j.child + 2];
+    // Joint point velocity: v + omega x r, equal from both sides.
+    s.v[3 * j.child] = s.v[3 * j.parent] - wp * u.y + wc * w.y;
+    s.v[3 * j.child + 1] = s.v[3 * j.parent + 1] + wp * u.x - wc * w.x;
+  }
+}
+
+double total_mass(const BodyModel& m) {
+  double mass = 0;
+  for (const auto& s : m.segments) mass += s.mass_kg;
+  return mass;
+}
+
+struct Integration {
+  BodyState state;
+  double max_separation = 0;
+};
+
+Integration integrate(const BodyModel& m, const Controls& controls, BodyState s, double dt, double t_end,
+              bool baumgarte) {
+  BodyIntegrator integrator(m, controls, baumgarte);
+  ConstraintSolver solver(m);
+  Integration r;
+  const auto steps = static_cast<long>(std::llround(t_end / dt));
+  for (long i = 0; i < steps; ++i) {
+    EXPECT_TRUE(integrator.step(s, dt));
+    r.max_separation = std::max(r.max_separation, solver.max_separation(s.q.data()));
+  }
+  r.state = std::move(s);
+  return r;
+}
+
+TEST(Body, PresetModelIsComplete) {
+  const BodyModel m = build_body_model(paper_config());
+  EXPECT_EQ(m.segments.size(), 8u);
+  EXPECT_EQ(m.joints.size(), 7u);
+  EXPECT_EQ(m.muscles.size(), 19u);
+  EXPECT_NEAR(total_mass(m), 75.0, 0.1);
+  EXPECT_EQ(m.control_points_per_muscle(), 7u);
+  // F_max = PCSA x 61 N/cm^2 (VAS: 2 x 72.4 cm^2 lumped).
+  EXPECT_DOUBLE_EQ(m.muscles[static_cast<std::size_t>(10)].params.f_max_N, 144.8 * 61.0);
+}
+
+TEST(Body, TakeoffPutsTheToeTipAtTheOriginWithJointsTogether) {
+  const BodyModel m = build_body_model(paper_config());
+  const BodyState s = takeoff_state(m);
+  const Vec2 tip = world_point(m.segments[m.anchor_segment], &s.q[3 * m.anchor_segment], m.anchor_point_m);
+  EXPECT_NEAR(tip.x, 0.0, 1e-15);
+  EXPECT_NEAR(tip.y, 0.0, 1e-15);
+  ConstraintSolver solver(m);
+  EXPECT_LT(solver.max_separation(s.q.data()), 1e-15);
+  for (std::size_t j = 0; j < m.joints.size(); ++j) {
+    const double angle = s.q[3 * m.joints[j].child + 2] - s.q[3 * m.joints[j].parent + 2];
+    EXPECT_NEAR(angle, m.joints[j].takeoff_rad, 1e-15) << m.joints[j].name;
+  }
+}
+
+TEST(Body, ZeroActivationCentreOfMassIsBallistic) {
+  const BodyModel m = build_body_model(paper_config(passive_off));
+  const BodyState s0 = takeoff_state(m);
+  const Vec2 c0 = centre_of_mass(m, s0.q);
+  const Controls zero = constant_controls(m, 0.0);
+  BodyIntegrator integrator(m, zero, true);
+  BodyState s = s0;
+  double worst = 0;
+  for (int i = 0; i < 12000; ++i) {
+    ASSERT_TRUE(integrator.step(s, m.body_dt_s));
+    const double t = s.t_s;
+    const Vec2 c = centre_of_mass(m, s.q);
+    const double x = c0.x + 8.53 * t;
+    const double y = c0.y + 3.52 * t - 0.5 * 9.81 * t * t;
+    worst = std::max(worst, std::hypot(c.x - x, c.y - y));
+  }
+  EXPECT_NEAR(s.t_s, 1.2, 1e-9);
+  EXPECT_LT(worst, 1e-3);
+}
+
+TEST(Body, AngularMomentumAndEnergyAreConserved) {
+  const BodyModel m = build_body_model(paper_config(passive_off));
+  BodyState s = takeoff_state(m);
+  // Every segment spinning differently: the joints move, the body tumbles.
+  set_consistent_velocity(m, s, {8.53, 3.52}, {1.0, -6.0, 4.0, -3.0, 5.0, -4.0, 7.0, -8.0});
+  const double l0 = angular_momentum_about_com(m, s.q, s.v);
+  const double e0 = kinetic_energy_J(m, s.v) + potential_energy_J(m, s.q);
+  ASSERT_GT(std::abs(l0), 1.0);
+  const Integration r = integrate(m, constant_controls(m, 0.0), s, m.body_dt_s, 1.2, true);
+  const double l1 = angular_momentum_about_com(m, r.state.q, r.state.v);
+  const double e1 = kinetic_energy_J(m, r.state.v) + potential_energy_J(m, r.state.q);
+  EXPECT_LT(std::abs(l1 - l0) / std::abs(l0), 1e-6) << l0 << " -> " << l1;
+  EXPECT_LT(std::abs(e1 - e0) / std::abs(e0), 1e-4) << e0 << " -> " << e1;
+}
+
+TEST(Body, DampingDissipatesAndConservesAngularMomentum) {
+  const BodyModel m = build_body_model(paper_config([](RunConfig& c) {
+    for (auto& j : *c.mutable_body()->mutable_joints()) j.set_limit_stiffness_nm_per_rad(0);
+  }));
+  BodyState s = takeoff_state(m);
+  set_consistent_velocity(m, s, {8.53, 3.52}, {1.0, -6.0, 4.0, -3.0, 5.0, -4.0, 7.0, -8.0});
+  const double l0 = angular_momentum_about_com(m, s.q, s.v);
+  const double e0 = kinetic_energy_J(m, s.v) + potential_energy_J(m, s.q);
+  const Integration r = integrate(m, constant_controls(m, 0.0), s, m.body_dt_s, 0.6, true);
+  // Internal torques cannot change the angular momentum; dampers only take energy out.
+  EXPECT_LT(std::abs(angular_momentum_about_com(m, r.state.q, r.state.v) - l0) / std::abs(l0), 1e-6);
+  EXPECT_LT(kinetic_energy_J(m, r.state.v) + potential_energy_J(m, r.state.q), e0 - 1.0);
+}
+
+TEST(Body, BaumgarteKeepsJointsTogetherAndItsAbsenceDrifts) {
+  // Every muscle fully active: large accelerations, the hardest case for the constraints.
+  const BodyModel m = build_body_model(paper_config());
+  const BodyState s = takeoff_state(m);
+  const Controls full = constant_controls(m, 1.0);
+  const Integration with = integrate(m, full, s, m.body_dt_s, 1.2, true);
+  const Integration without = integrate(m, full, s, m.body_dt_s, 1.2, false);
+  EXPECT_LT(with.max_separation, 1e-6);
+  EXPECT_GT(without.max_separation, 1e-6);
+  EXPECT_GT(without.max_separation, 10 * with.max_separation);
+}
+
+TEST(Body, Rk4IsFourthOrder) {
+  // Passive resistance off: the hand's damping (c / I = 1000 /s) would make the coarse steps
+  // unstable rather than inaccurate. The tumbling, articulated body is nonlinear enough.
+  const BodyModel m = build_body_model(paper_config(passive_off));
+  BodyState s = takeoff_state(m);
+  set_consistent_velocity(m, s, {8.53, 3.52}, {1.0, -6.0, 4.0, -3.0, 5.0, -4.0, 7.0, -8.0});
+  const Controls zero = constant_controls(m, 0.0);
+  const double t_end = 0.4;
+  // Without Baumgarte the exact solution does not depend on the step (the stabilisation term
+  // is step-independent too, but off is the plain ODE).
+  const auto final_q = [&](double dt) { return integrate(m, zero, s, dt, t_end, false).state.q; };
+  const auto reference = final_q(1.25e-4);
+  const auto error = [&](double dt) {
+    const auto q = final_q(dt);
+    double e = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) e = std::max(e, std::abs(q[i] - reference[i]));
+    return e;
+  };
+  const double e1 = error(4e-3), e2 = error(2e-3), e3 = error(1e-3);
+  EXPECT_NEAR(e1 / e2, 16.0, 3.0) << e1 << " " << e2;
+  EXPECT_NEAR(e2 / e3, 16.0, 3.0) << e2 << " " << e3;
+}
+
+TEST(Body, HangingBodyCarriesExactlyItsWeight) {
+  // The body hangs from a world pin at the upper body's top; everything at rest, straight down.
+  BodyModel m = build_body_model(paper_config());
+  for (auto& seg : m.segments) seg.rest_direction_rad = -std::numbers::pi / 2;  // all hanging
+  Joint pin;
+  pin.name = "pin";
+  pin.parent = kWorld;
+  pin.child = 0;
+  pin.parent_point_m = {0.0, 2.0};
+  pin.child_point_m = {-m.segments[0].com_from_proximal_m, 0.0};
+  // Straight down only if every joint point lies on its segment's axis.
+  for (auto& j : m.joints) {
+    j.parent_point_m.y = 0;
+    j.child_point_m.y = 0;
+  }
+  m.joints.insert(m.joints.begin(), pin);
+  // A chain pinned at the top: upper body, then the rest hanging off it at their joint points.
+  std::vector<double> q(m.dof(), 0.0);
+  q[0] = 0.0;
+  q[1] = 2.0 - m.segments[0].com_from_proximal_m;
+  for (std::size_t j = 1; j < m.joints.size(); ++j) {
+    const Joint& jt = m.joints[j];
+    const Vec2 at = world_point(m.segments[jt.parent], &q[3 * jt.parent], jt.parent_point_m);
+    const Vec2 off = world_point(m.segments[jt.child], std::array<double, 3>{0, 0, 0}.data(), jt.child_point_m);
+    q[3 * jt.child] = at.x - off.x;
+    q[3 * jt.child + 1] = at.y - off.y;
+  }
+  std::vector<double> v(m.dof(), 0.0), applied(m.dof(), 0.0), qdd(m.dof()), lambda(2 * m.joints.size());
+  for (std::size_t i = 0; i < m.segments.size(); ++i) applied[3 * i + 1] = -m.segments[i].mass_kg * m.gravity_mps2;
+  ConstraintSolver solver(m);
+  for (std::size_t j = 0; j < m.joints.size(); ++j) {
+    ASSERT_LT(solver.separation(q.data(), j), 1e-12) << m.joints[j].name;
+  }
+  ASSERT_TRUE(solver.accelerations(q.data(), v.data(), applied.data(), true, qdd.data(), lambda.data()));
+  const double weight = total_mass(m) * m.gravity_mps2;
+  // The pin holds the body up: the child (the body) feels -lambda = +weight.
+  EXPECT_NEAR(-lambda[1], weight, 1e-9 * weight);
+  EXPECT_NEAR(lambda[0], 0.0, 1e-9 * weight);
+  for (const double a : qdd) EXPECT_NEAR(a, 0.0, 1e-9);
+}
+
+TEST(Body, ZeroActivationFlightLandsInThePapersWindow) {
+  const BodyModel m = build_body_model(paper_config());
+  const FlightOutcome out = simulate_flight(m, constant_controls(m, 0.0), {});
+  ASSERT_TRUE(out.ok) << out.error;
+  ASSERT_TRUE(out.touched_down);
+  EXPECT_GT(out.first_contact_time_s, 0.70);
+  EXPECT_LT(out.first_contact_time_s, 0.85);
+  EXPECT_EQ(out.effort, 0.0);
+  EXPECT_LT(out.max_joint_separation_m, 1e-6);
+}
+
+TEST(Body, EffortIsTheMeanSquaredActivationSum) {
+  const BodyModel m = build_body_model(paper_config());
+  const FlightOutcome out = simulate_flight(m, constant_controls(m, 0.5), {});
+  ASSERT_TRUE(out.ok) << out.error;
+  // a_i = 0.5 for all 19 muscles: (1/t_f) integral of 19 * 0.25 dt = 4.75.
+  EXPECT_NEAR(out.effort, 19 * 0.25, 1e-9);
+}
+
+TEST(Body, DivergenceIsAFailedOutcomeWithAReason) {
+  const BodyModel m = build_body_model(paper_config([](RunConfig& c) {
+    c.mutable_simulation()->set_max_joint_separation_m(1e-16);
+    c.mutable_simulation()->set_body_dt_s(0.01);
+  }));
+  const FlightOutcome out = simulate_flight(m, constant_controls(m, 1.0), {});
+  EXPECT_FALSE(out.ok);
+  EXPECT_NE(out.error.find("simulation.max_joint_separation_m"), std::string::npos) << out.error;
+}
+
+TEST(Body, BadModelNumbersNameTheField) {
+  const auto error_for = [](const std::function<void(RunConfig&)>& edit) -> std::string {
+    try {
+      build_body_model(paper_config(edit));
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(error_for([](RunConfig& c) { c.mutable_body()->mutable_segments(2)->set_mass_kg(-1); })
+                .find("mass_kg"),
+            std::string::npos);
+  EXPECT_NE(error_for([](RunConfig& c) { c.mutable_body()->mutable_muscles(0)->clear_moment_arm_m(); })
+                .find("moment_arm_m"),
+            std::string::npos);
+  EXPECT_NE(error_for([](RunConfig& c) { c.mutable_body()->mutable_joints(1)->set_parent("nope"); })
+                .find("parent"),
+            std::string::npos);
+  EXPECT_NE(error_for([](RunConfig& c) { c.mutable_simulation()->set_body_dt_s(0.5); })
+                .find("simulation.body_dt_s"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace longjump::sim
