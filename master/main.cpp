@@ -143,6 +143,7 @@ int main(int argc, char** argv) {
     options.local_workers = local_workers;
     options.bind_endpoint = bind.empty() ? "tcp://127.0.0.1:*" : bind;
     options.stop = &g_stop;
+    options.worker_log_level = log_level;
     install_signal_handlers();
     return longjump::run_optimisation(effective, options);
   } catch (const longjump::ConfigError& e) {

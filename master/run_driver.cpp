@@ -88,7 +88,8 @@ class Run {
     spdlog::info("master listening on {}", service.endpoint());
     std::unique_ptr<LocalWorkerPool> pool;
     if (options_.local_workers > 0) {
-      std::vector<std::string> args = {"--slots", std::to_string(options_.worker_slots)};
+      std::vector<std::string> args = {"--slots", std::to_string(options_.worker_slots),
+                                       "--log-level", options_.worker_log_level};
       pool = std::make_unique<LocalWorkerPool>(sibling_worker_binary(), service.endpoint(),
                                                options_.local_workers, args);
     }
