@@ -246,6 +246,19 @@ TEST(Body, EffortIsTheMeanSquaredActivationSum) {
   EXPECT_NEAR(out.effort, 19 * 0.25, 1e-9);
 }
 
+TEST(Body, ActivationDynamicsDelaysTheRise) {
+  const BodyModel m = build_body_model(paper_config([](RunConfig& c) {
+    c.mutable_body()->mutable_muscle_model()->set_activation_dynamics(true);
+  }));
+  const FlightOutcome out = simulate_flight(m, constant_controls(m, 1.0), {});
+  ASSERT_TRUE(out.ok) << out.error;
+  // From a = 0 under u = 1: a = 1 - exp(-t / tau), so
+  // integral of a^2 = T - 2 tau (1 - e^(-T/tau)) + tau/2 (1 - e^(-2T/tau)).
+  const double tau = m.activation_tau_s, t = m.duration_s;
+  const double integral = t - 2 * tau * (1 - std::exp(-t / tau)) + tau / 2 * (1 - std::exp(-2 * t / tau));
+  EXPECT_NEAR(out.effort, 19.0 * integral / t, 1e-9);
+}
+
 TEST(Body, DivergenceIsAFailedOutcomeWithAReason) {
   const BodyModel m = build_body_model(paper_config([](RunConfig& c) {
     c.mutable_simulation()->set_max_joint_separation_m(1e-16);
