@@ -1,0 +1,183 @@
+// The DEM of disks against analytic answers: restitution, contact duration, energy conservation
+// without dissipation, rolling and sliding on an incline, determinism.
+#include "worker/sim/dem/dem_world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace longjump::sim::dem {
+namespace {
+
+constexpr double kRadius = 0.005;    // m
+constexpr double kDensity = 2650.0;  // kg/m^3
+constexpr double kDepth = 0.01;      // out-of-plane depth, m
+const double kMass = kDensity * std::numbers::pi * kRadius * kRadius * kDepth;
+
+ContactParams params(double restitution, double friction, double rolling = 0.0) {
+  ContactParams p;
+  p.k_n_N_per_m = 1e4;
+  p.restitution = restitution;
+  p.friction = friction;
+  p.rolling_friction = rolling;
+  return p;
+}
+
+const Wall kFloor{0, 0, 0, 1};
+
+struct Impact {
+  double rebound_speed = 0;
+  double contact_time_s = 0;
+};
+
+// A disk hits the floor at `speed` without gravity; returns the rebound speed and how long the
+// contact lasted.
+Impact bounce(const ContactParams& p, double speed, double dt) {
+  Particles particles;
+  particles.add(0.0, kRadius + 1e-4, kRadius, kMass);
+  particles.vy[0] = -speed;
+  DemWorld world(p, 0.0, {kFloor}, particles);
+  Impact out;
+  // Contact begins and ends where the gap y - r crosses zero, interpolated within the step.
+  double t = 0, gap = world.particles().y[0] - kRadius, t_in = -1;
+  for (int i = 0; i < 100000; ++i) {
+    world.step(dt);
+    const double new_gap = world.particles().y[0] - kRadius;
+    const double crossing = t + dt * gap / (gap - new_gap);
+    t += dt;
+    if (gap > 0 && new_gap <= 0) t_in = crossing;
+    if (gap <= 0 && new_gap > 0 && t_in >= 0) {
+      out.contact_time_s = crossing - t_in;
+      break;
+    }
+    gap = new_gap;
+  }
+  out.rebound_speed = world.particles().vy[0];
+  return out;
+}
+
+TEST(Dem, BounceHasTheConfiguredRestitution) {
+  for (const double e : {0.3, 0.5, 0.8}) {
+    const ContactParams p = params(e, 0.5);
+    const double dt = p.contact_duration_s(kMass) / 50;
+    const Impact impact = bounce(p, 1.0, dt);
+    EXPECT_NEAR(impact.rebound_speed / 1.0, e, 0.01 * e) << "e = " << e;
+  }
+}
+
+TEST(Dem, ContactLastsTheDampedHalfPeriod) {
+  for (const double e : {0.3, 0.5, 1.0}) {
+    const ContactParams p = params(e, 0.5);
+    const double t_c = p.contact_duration_s(kMass);
+    const Impact impact = bounce(p, 0.5, t_c / 50);
+    EXPECT_NEAR(impact.contact_time_s, t_c, 0.02 * t_c) << "e = " << e;
+  }
+  // The closed form itself: undamped, t_c = pi sqrt(m / k).
+  EXPECT_NEAR(params(1.0, 0).contact_duration_s(kMass), std::numbers::pi * std::sqrt(kMass / 1e4), 1e-15);
+}
+
+TEST(Dem, EnergyIsConservedWithoutDampingAndFriction) {
+  // Disks in a closed box, no gravity, elastic and frictionless.
+  const ContactParams p = params(1.0, 0.0);
+  Particles particles;
+  for (int row = 0; row < 4; ++row) {
+    for (int col = 0; col < 5; ++col) {
+      particles.add(0.02 + 0.025 * col, 0.02 + 0.025 * row, kRadius * (1.0 + 0.1 * ((row + col) % 3)), kMass);
+      particles.vx.back() = 0.3 * std::cos(1.7 * (row * 5 + col));
+      particles.vy.back() = 0.3 * std::sin(2.3 * (row * 5 + col));
+    }
+  }
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    particles.mass[i] = kDensity * std::numbers::pi * particles.radius[i] * particles.radius[i] * kDepth;
+    particles.inertia[i] = 0.5 * particles.mass[i] * particles.radius[i] * particles.radius[i];
+  }
+  const std::vector<Wall> box = {{0, 0, 0, 1}, {0, 0.12, 0, -1}, {0, 0, 1, 0}, {0.14, 0, -1, 0}};
+  DemWorld world(p, 0.0, box, particles);
+  const double e0 = world.kinetic_energy_J();
+  const double dt = p.contact_duration_s(kMass / 2) / 50;
+  std::size_t collisions = 0, previous = 0;
+  double worst = 0;
+  while (collisions < 1000) {
+    world.step(dt);
+    const std::size_t now = world.contacts().size();
+    if (now > previous) collisions += now - previous;
+    previous = now;
+    const double e = world.kinetic_energy_J() + world.elastic_energy_J();
+    worst = std::max(worst, std::abs(e - e0) / e0);
+    ASSERT_LT(world.steps(), 10000000u);
+  }
+  EXPECT_LT(worst, 1e-3);
+}
+
+// A disk released on an incline of angle theta: it rolls at (2/3) g sin(theta) while
+// tan(theta) <= 3 mu, and slides at g (sin(theta) - mu cos(theta)) beyond.
+double incline_acceleration(double theta, double mu) {
+  const double g = 9.81;
+  const ContactParams p = params(0.4, mu);
+  // The incline's surface through the origin; the disk rests on it (static overlap).
+  const double nx = -std::sin(theta), ny = std::cos(theta);
+  const double overlap = kMass * g * std::cos(theta) / p.k_n_N_per_m;
+  Particles particles;
+  particles.add(nx * (kRadius - overlap), ny * (kRadius - overlap), kRadius, kMass);
+  DemWorld world(p, g, {{0, 0, nx, ny}}, particles);
+  const double dt = p.contact_duration_s(kMass) / 50;
+  // Let the contact settle into steady rolling, then measure velocity change along the slope.
+  const double down_x = -std::cos(theta), down_y = -std::sin(theta);
+  const auto speed = [&] { return world.particles().vx[0] * down_x + world.particles().vy[0] * down_y; };
+  for (int i = 0; i < 2000; ++i) world.step(dt);
+  const double v0 = speed();
+  const int steps = 20000;
+  for (int i = 0; i < steps; ++i) world.step(dt);
+  return (speed() - v0) / (steps * dt);
+}
+
+TEST(Dem, DiskRollsDownAnInclineAtTwoThirdsGSinTheta) {
+  for (const double degrees : {10.0, 20.0, 30.0}) {
+    const double theta = degrees * std::numbers::pi / 180;
+    const double mu = 0.5;  // tan(30 deg) = 0.58 <= 1.5
+    EXPECT_NEAR(incline_acceleration(theta, mu), 2.0 / 3.0 * 9.81 * std::sin(theta),
+                0.005 * 2.0 / 3.0 * 9.81 * std::sin(theta))
+        << degrees << " deg";
+  }
+}
+
+TEST(Dem, DiskSlidesBeyondThePureRollingLimit) {
+  const double theta = 40 * std::numbers::pi / 180;
+  const double mu = 0.2;  // tan(40 deg) = 0.84 > 3 mu = 0.6
+  const double expected = 9.81 * (std::sin(theta) - mu * std::cos(theta));
+  EXPECT_NEAR(incline_acceleration(theta, mu), expected, 0.005 * expected);
+}
+
+TEST(Dem, RunsAreBitIdentical) {
+  const auto run = [] {
+    Particles particles;
+    for (int i = 0; i < 60; ++i) {
+      particles.add(0.011 * (i % 10) + 0.006, 0.006 + 0.011 * (i / 10) + 0.0005 * (i % 3), kRadius, kMass);
+    }
+    DemWorld world(params(0.4, 0.5, 0.2), 9.81, {{0, 0, 0, 1}, {0, 0, 1, 0}, {0.115, 0, -1, 0}}, particles);
+    for (int s = 0; s < 3000; ++s) world.step(2e-5);
+    return world.particles();
+  };
+  const Particles a = run(), b = run();
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.omega, b.omega);
+}
+
+TEST(Dem, BadParametersNameTheField) {
+  ContactParams p = params(0.4, 0.5);
+  p.restitution = 0;
+  try {
+    validate_contact_params(p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sand.restitution"), std::string::npos);
+  }
+  p = params(0.4, 0.5);
+  p.k_n_N_per_m = -1;
+  EXPECT_THROW(validate_contact_params(p), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace longjump::sim::dem

@@ -1,0 +1,50 @@
+// The disk contact law of the sand (PARAMETERS.md "Sand pit"): a linear spring-dashpot in the
+// normal direction with its damping set by the coefficient of restitution, a tangential spring
+// capped by Coulomb friction (Cundall & Strack 1979), and a constant rolling-resistance torque.
+//
+// Normal: f_n = k_n delta + c_n u_n, with delta the overlap, u_n the approach speed and
+//   c_n = 2 zeta sqrt(m* k_n),  zeta = -ln e / sqrt(pi^2 + ln^2 e),  m* = m_i m_j / (m_i + m_j).
+// For a free pair this is a damped oscillator: the contact lasts t_c = pi / (omega_0 sqrt(1 -
+// zeta^2)) with omega_0 = sqrt(k_n / m*), and the pair separates with exactly e times its approach
+// speed (the force is not clipped at zero, so the closed form holds).
+// Tangential: the spring xi accumulates the tangential slip velocity; f_t = -k_t xi, and when
+// |f_t| > mu f_n the spring is shortened to the cap (sliding).
+// Rolling: M_r = -mu_r r* f_n sign(omega_rel) with r* = r_i r_j / (r_i + r_j), limited so that
+// it cannot reverse the relative rotation within one step (no chatter).
+//
+// Must never: allocate, branch on anything but the contact's own numbers, or do I/O.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+namespace longjump::sim::dem {
+
+struct ContactParams {
+  double k_n_N_per_m = 0;          // normal stiffness (per unit out-of-plane depth folded in)
+  double k_t_over_k_n = 2.0 / 7.0;  // tangential stiffness ratio (2/7 gives equal periods)
+  double restitution = 0.4;        // normal coefficient of restitution, (0, 1]
+  double friction = 0.5;           // Coulomb coefficient mu
+  double rolling_friction = 0.2;   // mu_r, dimensionless (times r* gives a lever arm)
+
+  /// zeta of the normal dashpot for this restitution.
+  double damping_ratio() const {
+    const double ln_e = std::log(restitution);
+    return -ln_e / std::sqrt(std::numbers::pi * std::numbers::pi + ln_e * ln_e);
+  }
+  /// c_n for a pair of reduced mass m*.
+  double damping_N_s_per_m(double reduced_mass_kg) const {
+    return 2.0 * damping_ratio() * std::sqrt(reduced_mass_kg * k_n_N_per_m);
+  }
+  /// Contact duration of a free pair of reduced mass m*.
+  double contact_duration_s(double reduced_mass_kg) const {
+    const double omega0 = std::sqrt(k_n_N_per_m / reduced_mass_kg);
+    const double zeta = damping_ratio();
+    return std::numbers::pi / (omega0 * std::sqrt(1.0 - zeta * zeta));
+  }
+};
+
+/// Throws std::invalid_argument naming the field, its value and the allowed range.
+void validate_contact_params(const ContactParams& p);
+
+}  // namespace longjump::sim::dem

@@ -1,0 +1,290 @@
+#include "worker/sim/dem/dem_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace longjump::sim::dem {
+namespace {
+
+void check(bool ok, const std::string& field, double value, const std::string& allowed) {
+  if (!ok) {
+    throw std::invalid_argument(field + " = " + std::to_string(value) +
+                                " is not allowed (allowed: " + allowed + ")");
+  }
+}
+
+// The part of the law shared by disk-disk and disk-wall contacts. n points from particle i to
+// the other body; `rel_*` is the velocity of i's contact point relative to the other's.
+struct ContactForce {
+  double fx = 0, fy = 0;      // on i
+  double torque_i = 0;        // on i
+  double torque_other = 0;    // on the other body (a wall ignores it)
+  double normal_N = 0;
+};
+
+inline ContactForce contact_force(const ContactParams& p, double nx, double ny, double overlap,
+                                  double rel_x, double rel_y, double omega_rel, double r_i,
+                                  double r_other, double r_star, double m_star, double i_star,
+                                  double dt, double& xi) {
+  ContactForce out;
+  const double tx = -ny, ty = nx;
+  const double u_n = rel_x * nx + rel_y * ny;  // approach speed
+  const double u_t = rel_x * tx + rel_y * ty;
+  const double f_n = p.k_n_N_per_m * overlap + p.damping_N_s_per_m(m_star) * u_n;
+  const double k_t = p.k_t_over_k_n * p.k_n_N_per_m;
+  xi += u_t * dt;
+  double f_t = -k_t * xi;
+  const double cap = p.friction * std::max(f_n, 0.0);
+  if (std::abs(f_t) > cap) {
+    f_t = std::copysign(cap, f_t);
+    xi = -f_t / k_t;  // the spring slides: it holds exactly the Coulomb force
+  }
+  out.normal_N = f_n;
+  out.fx = -f_n * nx + f_t * tx;
+  out.fy = -f_n * ny + f_t * ty;
+  out.torque_i = r_i * f_t;
+  out.torque_other = r_other * f_t;
+  if (p.rolling_friction > 0 && omega_rel != 0) {
+    // Constant rolling torque, but never more than stops the relative rotation in this step.
+    const double rolling = std::min(p.rolling_friction * r_star * std::max(f_n, 0.0),
+                                    i_star * std::abs(omega_rel) / dt);
+    const double signed_rolling = std::copysign(rolling, omega_rel);
+    out.torque_i -= signed_rolling;
+    out.torque_other += signed_rolling;
+  }
+  return out;
+}
+
+}  // namespace
+
+void validate_contact_params(const ContactParams& p) {
+  check(p.k_n_N_per_m > 0 && std::isfinite(p.k_n_N_per_m), "sand.normal_stiffness_N_per_m",
+        p.k_n_N_per_m, "a finite number > 0");
+  check(p.k_t_over_k_n > 0 && p.k_t_over_k_n <= 1, "sand.tangential_stiffness_ratio",
+        p.k_t_over_k_n, "more than 0 and at most 1");
+  check(p.restitution > 0 && p.restitution <= 1, "sand.restitution", p.restitution,
+        "more than 0 and at most 1");
+  check(p.friction >= 0 && std::isfinite(p.friction), "sand.friction", p.friction, "a finite number >= 0");
+  check(p.rolling_friction >= 0 && std::isfinite(p.rolling_friction), "sand.rolling_friction",
+        p.rolling_friction, "a finite number >= 0");
+}
+
+void Particles::add(double x_m, double y_m, double radius_m, double mass_kg) {
+  x.push_back(x_m);
+  y.push_back(y_m);
+  vx.push_back(0);
+  vy.push_back(0);
+  omega.push_back(0);
+  fx.push_back(0);
+  fy.push_back(0);
+  torque.push_back(0);
+  radius.push_back(radius_m);
+  mass.push_back(mass_kg);
+  inertia.push_back(0.5 * mass_kg * radius_m * radius_m);
+}
+
+DemWorld::DemWorld(const ContactParams& params, double gravity_mps2, std::vector<Wall> walls,
+                   Particles particles)
+    : params_(params), gravity_(gravity_mps2), walls_(std::move(walls)), p_(std::move(particles)) {
+  validate_contact_params(params_);
+}
+
+void DemWorld::find_contacts() {
+  const std::size_t n = p_.size();
+  std::swap(previous_, contacts_);
+  contacts_.clear();
+  if (n == 0) return;
+  double min_x = std::numeric_limits<double>::infinity(), min_y = min_x;
+  double max_x = -min_x, max_y = -min_x, max_r = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    min_x = std::min(min_x, p_.x[i]);
+    max_x = std::max(max_x, p_.x[i]);
+    min_y = std::min(min_y, p_.y[i]);
+    max_y = std::max(max_y, p_.y[i]);
+    max_r = std::max(max_r, p_.radius[i]);
+  }
+  // Cells of at least one diameter: neighbours are then within the 3 x 3 block. A grid much
+  // larger than the particle count (scattered particles) is coarsened to keep memory bounded.
+  double cell = 2.0 * max_r;
+  const double span_x = max_x - min_x, span_y = max_y - min_y;
+  while ((span_x / cell + 1) * (span_y / cell + 1) > 4.0 * static_cast<double>(n) + 16) cell *= 2;
+  const auto nx = static_cast<std::size_t>(span_x / cell) + 1;
+  const auto ny = static_cast<std::size_t>(span_y / cell) + 1;
+  cell_of_.resize(n);
+  start_.assign(nx * ny + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto cx = static_cast<std::size_t>((p_.x[i] - min_x) / cell);
+    const auto cy = static_cast<std::size_t>((p_.y[i] - min_y) / cell);
+    cell_of_[i] = static_cast<std::uint32_t>(std::min(cy, ny - 1) * nx + std::min(cx, nx - 1));
+    ++start_[cell_of_[i] + 1];
+  }
+  for (std::size_t c = 0; c < nx * ny; ++c) start_[c + 1] += start_[c];
+  sorted_.resize(n);
+  fill_.assign(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) sorted_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+
+  std::size_t history = 0;  // merge cursor into previous_ (both sorted by (i, j))
+  const auto add_contact = [&](std::uint32_t i, std::uint32_t j) {
+    Contact c{i, j, 0.0};
+    while (history < previous_.size() &&
+           (previous_[history].i < i || (previous_[history].i == i && previous_[history].j < j))) {
+      ++history;
+    }
+    if (history < previous_.size() && previous_[history].i == i && previous_[history].j == j) {
+      c.tangential_spring_m = previous_[history].tangential_spring_m;
+    }
+    contacts_.push_back(c);
+  };
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t c = cell_of_[i];
+    const std::size_t cx = c % nx, cy = c / nx;
+    // Candidates j > i from the 3 x 3 block, collected and then ordered by j.
+    neighbours_.clear();
+    for (std::size_t yy = cy == 0 ? 0 : cy - 1; yy <= std::min(cy + 1, ny - 1); ++yy) {
+      for (std::size_t xx = cx == 0 ? 0 : cx - 1; xx <= std::min(cx + 1, nx - 1); ++xx) {
+        const std::size_t cell_index = yy * nx + xx;
+        for (std::uint32_t k = start_[cell_index]; k < start_[cell_index + 1]; ++k) {
+          const std::uint32_t j = sorted_[k];
+          if (j <= i) continue;
+          const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
+          const double reach = p_.radius[i] + p_.radius[j];
+          if (dx * dx + dy * dy < reach * reach) neighbours_.push_back(j);
+        }
+      }
+    }
+    std::sort(neighbours_.begin(), neighbours_.end());
+    for (const std::uint32_t j : neighbours_) add_contact(static_cast<std::uint32_t>(i), j);
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const Wall& wall = walls_[w];
+      const double dist = (p_.x[i] - wall.point_x) * wall.normal_x + (p_.y[i] - wall.point_y) * wall.normal_y;
+      if (dist < p_.radius[i]) add_contact(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n + w));
+    }
+  }
+}
+
+void DemWorld::compute_forces(double dt) {
+  const std::size_t n = p_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    p_.fx[i] = 0;
+    p_.fy[i] = -p_.mass[i] * gravity_;
+    p_.torque[i] = 0;
+  }
+  find_contacts();
+  for (Contact& c : contacts_) {
+    const std::uint32_t i = c.i;
+    if (c.j < n) {
+      const std::uint32_t j = c.j;
+      const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
+      const double d = std::sqrt(dx * dx + dy * dy);
+      const double overlap = p_.radius[i] + p_.radius[j] - d;
+      if (overlap <= 0 || d == 0) continue;
+      const double nx = dx / d, ny = dy / d;
+      const double spin = p_.omega[i] * p_.radius[i] + p_.omega[j] * p_.radius[j];
+      const double rel_x = p_.vx[i] - p_.vx[j] - spin * ny;
+      const double rel_y = p_.vy[i] - p_.vy[j] + spin * nx;
+      const double m_star = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
+      const double i_star = p_.inertia[i] * p_.inertia[j] / (p_.inertia[i] + p_.inertia[j]);
+      const double r_star = p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]);
+      const ContactForce f = contact_force(params_, nx, ny, overlap, rel_x, rel_y,
+                                           p_.omega[i] - p_.omega[j], p_.radius[i], p_.radius[j],
+                                           r_star, m_star, i_star, dt, c.tangential_spring_m);
+      p_.fx[i] += f.fx;
+      p_.fy[i] += f.fy;
+      p_.torque[i] += f.torque_i;
+      p_.fx[j] -= f.fx;
+      p_.fy[j] -= f.fy;
+      p_.torque[j] += f.torque_other;
+    } else {
+      const Wall& wall = walls_[c.j - n];
+      const double dist = (p_.x[i] - wall.point_x) * wall.normal_x + (p_.y[i] - wall.point_y) * wall.normal_y;
+      const double overlap = p_.radius[i] - dist;
+      if (overlap <= 0) continue;
+      const double nx = -wall.normal_x, ny = -wall.normal_y;
+      const double spin = p_.omega[i] * p_.radius[i];
+      const double rel_x = p_.vx[i] - spin * ny;
+      const double rel_y = p_.vy[i] + spin * nx;
+      const ContactForce f = contact_force(params_, nx, ny, overlap, rel_x, rel_y, p_.omega[i],
+                                           p_.radius[i], 0.0, p_.radius[i], p_.mass[i],
+                                           p_.inertia[i], dt, c.tangential_spring_m);
+      p_.fx[i] += f.fx;
+      p_.fy[i] += f.fy;
+      p_.torque[i] += f.torque_i;
+    }
+    ++contact_evaluations_;
+  }
+}
+
+void DemWorld::step(double dt) {
+  const std::size_t n = p_.size();
+  if (!forces_valid_) {
+    compute_forces(dt);
+    forces_valid_ = true;
+  }
+  old_fx_.assign(p_.fx.begin(), p_.fx.end());
+  old_fy_.assign(p_.fy.begin(), p_.fy.end());
+  old_torque_.assign(p_.torque.begin(), p_.torque.end());
+  // Kick and drift, then a second half kick with the old forces: the dashpots and springs see
+  // a prediction of the end-of-step velocity rather than the half-step one, which would lag the
+  // damping by half a step and bias the restitution.
+  for (std::size_t i = 0; i < n; ++i) {
+    const double half = 0.5 * dt / p_.mass[i];
+    const double half_rot = 0.5 * dt / p_.inertia[i];
+    p_.vx[i] += half * p_.fx[i];
+    p_.vy[i] += half * p_.fy[i];
+    p_.omega[i] += half_rot * p_.torque[i];
+    p_.x[i] += dt * p_.vx[i];
+    p_.y[i] += dt * p_.vy[i];
+    p_.vx[i] += half * p_.fx[i];
+    p_.vy[i] += half * p_.fy[i];
+    p_.omega[i] += half_rot * p_.torque[i];
+  }
+  compute_forces(dt);
+  // Correct the prediction: v_end = v_half + dt/2 a_new.
+  for (std::size_t i = 0; i < n; ++i) {
+    const double half = 0.5 * dt / p_.mass[i];
+    p_.vx[i] += half * (p_.fx[i] - old_fx_[i]);
+    p_.vy[i] += half * (p_.fy[i] - old_fy_[i]);
+    p_.omega[i] += 0.5 * dt * (p_.torque[i] - old_torque_[i]) / p_.inertia[i];
+  }
+  ++steps_;
+}
+
+double DemWorld::kinetic_energy_J() const {
+  double e = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    e += 0.5 * p_.mass[i] * (p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i]) +
+         0.5 * p_.inertia[i] * p_.omega[i] * p_.omega[i];
+  }
+  return e;
+}
+
+double DemWorld::potential_energy_J() const {
+  double e = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i) e += p_.mass[i] * gravity_ * p_.y[i];
+  return e;
+}
+
+double DemWorld::elastic_energy_J() const {
+  const std::size_t n = p_.size();
+  const double k_t = params_.k_t_over_k_n * params_.k_n_N_per_m;
+  double e = 0;
+  for (const Contact& c : contacts_) {
+    double overlap = 0;
+    if (c.j < n) {
+      const double dx = p_.x[c.j] - p_.x[c.i], dy = p_.y[c.j] - p_.y[c.i];
+      overlap = p_.radius[c.i] + p_.radius[c.j] - std::sqrt(dx * dx + dy * dy);
+    } else {
+      const Wall& w = walls_[c.j - n];
+      overlap = p_.radius[c.i] - ((p_.x[c.i] - w.point_x) * w.normal_x + (p_.y[c.i] - w.point_y) * w.normal_y);
+    }
+    if (overlap > 0) e += 0.5 * params_.k_n_N_per_m * overlap * overlap;
+    e += 0.5 * k_t * c.tangential_spring_m * c.tangential_spring_m;
+  }
+  return e;
+}
+
+}  // namespace longjump::sim::dem
