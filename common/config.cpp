@@ -177,10 +177,30 @@ std::string to_textproto(const RunConfig& config) {
   return text;
 }
 
+namespace {
+
+// MergeFrom overrides set scalars and merges set messages recursively, which is what a layer
+// means, but it appends repeated fields: a layer that sets a list (objectives, or the body's
+// segments) means to replace it. So first clear, at every depth, the lists the layer sets.
+void clear_replaced_lists(pb::Message& base, const pb::Message& layer) {
+  const pb::Reflection* reflection = layer.GetReflection();
+  std::vector<const pb::FieldDescriptor*> fields;
+  reflection->ListFields(layer, &fields);
+  for (const pb::FieldDescriptor* field : fields) {
+    if (field->is_repeated()) {
+      base.GetReflection()->ClearField(&base, field);
+    } else if (field->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE &&
+               base.GetReflection()->HasField(base, field)) {
+      clear_replaced_lists(*base.GetReflection()->MutableMessage(&base, field),
+                           reflection->GetMessage(layer, field));
+    }
+  }
+}
+
+}  // namespace
+
 void overlay(RunConfig& base, const RunConfig& layer) {
-  // MergeFrom appends repeated fields; a layer that sets a list means to replace it.
-  if (layer.objectives_size() > 0) base.clear_objectives();
-  if (layer.hypervolume_reference_size() > 0) base.clear_hypervolume_reference();
+  clear_replaced_lists(base, layer);
   base.MergeFrom(layer);
 }
 

@@ -34,8 +34,8 @@ RunConfig parse_textproto(std::string_view text, std::string_view source);
 /// The effective config as text format, fields in declaration order.
 std::string to_textproto(const RunConfig& config);
 
-/// Overrides in `base` the fields that `layer` sets. A repeated field present in `layer` replaces
-/// the whole list in `base`.
+/// Overrides in `base` the fields that `layer` sets, at every depth. A repeated field present in
+/// `layer` replaces the whole list in `base`.
 void overlay(RunConfig& base, const RunConfig& layer);
 
 /// The preset names compiled into the binaries (deploy/configs/*.textproto), sorted.

@@ -87,9 +87,8 @@ v1::Checkpoint decode_checkpoint(std::string_view bytes) {
   if (!checkpoint.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
     throw CheckpointError("checksum matches but the payload is not a Checkpoint message");
   }
-  if (checkpoint.completed_generations() == 0) {
-    throw CheckpointError("checkpoint records no completed generation");
-  }
+  // completed_generations may be 0: a run interrupted in its first generation keeps the results
+  // it already has in `in_progress`.
   return checkpoint;
 }
 

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <spdlog/spdlog.h>
@@ -126,19 +127,28 @@ int main(int argc, char** argv) {
 
   try {
     longjump::setup_logging("master", log_level);
-    const longjump::ResolvedConfig resolved =
-        longjump::resolve_config({preset, config_path, flags.to_layer()});
+    longjump::ConfigSources sources{preset, config_path, flags.to_layer()};
+    longjump::ResolvedConfig resolved = longjump::resolve_config(sources);
+    const auto default_out = [&] {
+      return "results/" + resolved.preset + "-seed" + std::to_string(resolved.effective.seed());
+    };
+    const std::filesystem::path out = out_dir.empty() ? default_out() : out_dir;
+    // `--out DIR --resume` alone continues the run as it was configured: its effective config is
+    // the base, and any flags given on top must agree with the checkpoint (checked later).
+    if (resume && config_path.empty() && std::filesystem::exists(out / "config.textproto")) {
+      sources.config_path = (out / "config.textproto").string();
+      if (preset.empty()) sources.preset.clear();
+      resolved = longjump::resolve_config(sources);
+    }
     const longjump::RunConfig& effective = resolved.effective;
     longjump::validate_problem(effective);  // builds the model: every bad number is found now
-    preset = resolved.preset;
 
     if (local_workers == 0 && bind.empty()) {
       throw longjump::ConfigError(
           "--local-workers 0 needs --bind ENDPOINT (e.g. tcp://0.0.0.0:5555) for remote workers");
     }
     longjump::RunOptions options;
-    options.out_dir = out_dir.empty() ? "results/" + preset + "-seed" + std::to_string(effective.seed())
-                                      : out_dir;
+    options.out_dir = out;
     options.resume = resume;
     options.local_workers = local_workers;
     options.bind_endpoint = bind.empty() ? "tcp://127.0.0.1:*" : bind;

@@ -82,8 +82,17 @@ class Run {
         store_(options.out_dir / "checkpoints", effective.service().checkpoints_kept()) {}
 
   int execute() {
+    // Bind first: a bad or busy endpoint is refused before anything is written.
+    std::unique_ptr<MasterService> bound;
+    try {
+      bound = std::make_unique<MasterService>(options_.bind_endpoint, config_.service());
+    } catch (const zmq::error_t& e) {
+      throw RunError("--bind " + options_.bind_endpoint + ": " + e.what() +
+                     " (allowed: an endpoint this host can listen on, e.g. tcp://0.0.0.0:5555, "
+                     "tcp://127.0.0.1:*, ipc:///tmp/longjump.sock)");
+    }
+    MasterService& service = *bound;
     prepare_directory();
-    MasterService service(options_.bind_endpoint, config_.service());
     service.serve_config(hash_, config_);
     spdlog::info("master listening on {}", service.endpoint());
     std::unique_ptr<LocalWorkerPool> pool;

@@ -12,3 +12,5 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(quality)
+add_subdirectory(integration)
+add_subdirectory(simulate)

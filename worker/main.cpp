@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 #include <string>
 #include <thread>
+#include <zmq.hpp>
 
 #include "common/logging.hpp"
 #include "worker/simulate_command.hpp"
@@ -87,6 +88,17 @@ int main(int argc, char** argv) {
   if (options.connect_endpoint.empty()) {
     std::cerr << "longjump-worker: --connect ENDPOINT is required (e.g. tcp://127.0.0.1:5555)\n"
               << app.help();
+    return 2;
+  }
+  try {
+    // Refuse a malformed endpoint now, by name, rather than deep inside the service loop.
+    zmq::context_t probe_context;
+    zmq::socket_t probe(probe_context, zmq::socket_type::dealer);
+    probe.set(zmq::sockopt::linger, 0);
+    probe.connect(options.connect_endpoint);
+  } catch (const zmq::error_t& e) {
+    std::cerr << "longjump-worker: error: --connect " << options.connect_endpoint << ": " << e.what()
+              << " (allowed: an endpoint such as tcp://master-host:5555 or ipc:///tmp/longjump.sock)\n";
     return 2;
   }
   install_signal_handlers();

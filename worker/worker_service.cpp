@@ -141,6 +141,17 @@ class WorkerSession {
       zmq::message_t frame;
       while (dealer.recv(frame, zmq::recv_flags::dontwait)) {
         last_heard = Clock::now();
+        if (frame.more()) {  // a longjump message is exactly one frame: drop the whole message
+          std::size_t parts = 1;
+          zmq::message_t part;
+          while (frame.more() && dealer.recv(part, zmq::recv_flags::dontwait)) {
+            ++parts;
+            frame.move(part);
+          }
+          ++stats_.dropped_messages;
+          spdlog::warn("dropped a message of {} frames from the master (expected 1)", parts);
+          continue;
+        }
         const DecodedEnvelope decoded = decode_envelope(frame.to_string_view());
         if (!decoded.envelope) {
           ++stats_.dropped_messages;

@@ -57,6 +57,19 @@ TEST(Config, LaterLayersOverrideAndReplaceLists) {
   EXPECT_EQ(e.hypervolume_reference(0), 2.0);
 }
 
+TEST(Config, NestedListsAreReplacedNotAppended) {
+  RunConfig c = load_preset("paper-case1");
+  const int segments = c.body().segments_size();
+  overlay(c, load_preset("paper-case1"));  // an effective config file laid over its preset
+  EXPECT_EQ(c.body().segments_size(), segments);
+  overlay(c, parse_textproto("body { gravity_mps2: 1.62 }", "moon"));
+  EXPECT_EQ(c.body().segments_size(), segments);  // untouched lists stay
+  EXPECT_EQ(c.body().gravity_mps2(), 1.62);
+  overlay(c, parse_textproto("body { takeoff_velocity_mps: [9, 3] }", "faster"));
+  EXPECT_EQ(c.body().takeoff_velocity_mps_size(), 2);
+  EXPECT_EQ(c.body().takeoff_velocity_mps(0), 9.0);
+}
+
 TEST(Config, MutationRateOneOverL) {
   const RunConfig c = effective_preset("zdt1");
   EXPECT_DOUBLE_EQ(mutation_rate_value(c, 300), 1.0 / 300.0);

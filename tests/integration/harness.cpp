@@ -1,0 +1,135 @@
+#include "tests/integration/harness.hpp"
+
+#include <cstdlib>
+#include <regex>
+#include <sstream>
+
+#ifndef LONGJUMP_BIN_DIR
+#error "LONGJUMP_BIN_DIR must name the directory of longjump-master and longjump-worker"
+#endif
+
+namespace longjump::it {
+
+fs::path master_binary() { return fs::path(LONGJUMP_BIN_DIR) / "longjump-master"; }
+fs::path worker_binary() { return fs::path(LONGJUMP_BIN_DIR) / "longjump-worker"; }
+
+std::vector<std::string> RunSpec::args(const fs::path& out) const {
+  std::vector<std::string> a = {"--preset",        "zdt1",
+                                "--out",           out.string(),
+                                "--local-workers", std::to_string(local_workers),
+                                "--seed",          std::to_string(seed),
+                                "--population",    std::to_string(population),
+                                "--generations",   std::to_string(generations)};
+  if (delay_ms != 0) {
+    a.push_back("--benchmark-delay-ms");
+    a.push_back(std::to_string(delay_ms));
+  }
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+unsigned last_generation(const std::string& stdout_text) {
+  static const std::regex line(R"((?:^|\n)generation (\d+)/\d+)");
+  unsigned last = 0;
+  for (std::sregex_iterator it(stdout_text.begin(), stdout_text.end(), line), end; it != end; ++it) {
+    last = static_cast<unsigned>(std::stoul((*it)[1].str()));
+  }
+  return last;
+}
+
+std::string without_last_column(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    const std::size_t comma = line.rfind(',');
+    out += (comma == std::string::npos ? line : line.substr(0, comma)) + "\n";
+  }
+  return out;
+}
+
+std::optional<unsigned long long> service_counter(const std::string& stderr_text,
+                                                  const std::string& what) {
+  const std::size_t service = stderr_text.rfind("service: ");
+  if (service == std::string::npos) return std::nullopt;
+  const std::string line = stderr_text.substr(service, stderr_text.find('\n', service) - service);
+  const std::regex counter(R"((\d+) )" + what);
+  std::smatch m;
+  if (!std::regex_search(line, m, counter)) return std::nullopt;
+  return std::stoull(m[1].str());
+}
+
+std::optional<unsigned long long> dropped_frames(const std::string& stderr_text) {
+  return service_counter(stderr_text, "frames dropped");
+}
+
+void IntegrationTest::SetUp() {
+  become_subreaper();
+  temp_ = std::make_unique<TempDir>();
+}
+
+void IntegrationTest::TearDown() {
+  // Kept on failure for the post-mortem, or always with LONGJUMP_IT_KEEP=1.
+  const char* keep = std::getenv("LONGJUMP_IT_KEEP");
+  if (HasFailure() || (keep != nullptr && std::string(keep) == "1")) temp_->keep();
+  temp_.reset();
+}
+
+std::unique_ptr<Process> IntegrationTest::start(const fs::path& binary, const std::string& name,
+                                                std::vector<std::string> args,
+                                                const std::vector<std::string>& extra_env,
+                                                bool own_process_group) {
+  return std::make_unique<Process>(binary, std::move(args), dir() / (name + ".stdout"),
+                                   dir() / (name + ".stderr"), extra_env, own_process_group);
+}
+
+std::unique_ptr<Process> IntegrationTest::run_master(const std::string& name,
+                                                     std::vector<std::string> args,
+                                                     std::chrono::milliseconds timeout) {
+  auto p = start_master(name, std::move(args));
+  p->wait(timeout);
+  return p;
+}
+
+fs::path IntegrationTest::reference_run(const std::string& name, const RunSpec& spec) {
+  const fs::path out = dir() / name;
+  auto p = run_master(name, spec.args(out));
+  EXPECT_TRUE(p->status().ok()) << "reference run failed: " << p->describe();
+  EXPECT_TRUE(fs::exists(out / "archive.csv")) << p->describe();
+  return out;
+}
+
+bool IntegrationTest::wait_for_generation(Process& process, unsigned generation,
+                                          std::chrono::milliseconds timeout) {
+  bool reached = false;
+  wait_until(
+      [&] {
+        reached = last_generation(process.stdout_text()) >= generation;
+        return reached || !process.running();
+      },
+      timeout, 5ms);
+  return reached;
+}
+
+std::unique_ptr<Process> IntegrationTest::start_and_signal(const std::string& name,
+                                                           const fs::path& out, const RunSpec& spec,
+                                                           unsigned at_generation, int sig) {
+  auto p = start_master(name, spec.args(out));
+  const bool reached = wait_for_generation(*p, at_generation);
+  EXPECT_TRUE(reached) << "generation " << at_generation << " never shown: " << p->describe();
+  EXPECT_TRUE(p->running()) << "the run ended before it could be interrupted: " << p->describe();
+  EXPECT_EQ(p->stdout_text().find("done:"), std::string::npos) << p->describe();
+  p->signal(sig);
+  return p;
+}
+
+void IntegrationTest::expect_same_results(const fs::path& expected, const fs::path& actual) {
+  const std::string want_archive = read_file(expected / "archive.csv");
+  ASSERT_FALSE(want_archive.empty()) << expected / "archive.csv" << " is missing or empty";
+  EXPECT_EQ(read_file(actual / "archive.csv"), want_archive)
+      << "archive.csv of " << actual << " differs from " << expected;
+  const std::string want_history = without_last_column(read_file(expected / "history.csv"));
+  EXPECT_EQ(without_last_column(read_file(actual / "history.csv")), want_history)
+      << "history.csv (without elapsed_s) of " << actual << " differs from " << expected;
+}
+
+}  // namespace longjump::it

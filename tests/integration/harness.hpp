@@ -1,0 +1,80 @@
+// The fixture of the integration tests: a temp directory per test, and helpers that run the real
+// longjump-master / longjump-worker binaries (LONGJUMP_BIN_DIR) with bounded waits.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tests/integration/process.hpp"
+
+namespace longjump::it {
+
+fs::path master_binary();
+fs::path worker_binary();
+
+/// A small zdt1 run: `--preset zdt1 --out OUT --local-workers W --seed S --population P
+/// --generations G [--benchmark-delay-ms D]`.
+struct RunSpec {
+  unsigned local_workers = 2;
+  unsigned long long seed = 1;
+  unsigned population = 20;
+  unsigned generations = 40;
+  unsigned delay_ms = 0;
+  std::vector<std::string> extra;  // appended as given
+  std::vector<std::string> args(const fs::path& out) const;
+};
+
+/// The generation of the last "generation g/G" progress line in `stdout_text`, or 0.
+unsigned last_generation(const std::string& stdout_text);
+/// The CSV without its last column (history.csv's elapsed_s is not deterministic).
+std::string without_last_column(const std::string& csv);
+/// The number N of the master's "service: N frames dropped" line, if present.
+std::optional<unsigned long long> dropped_frames(const std::string& stderr_text);
+/// The number in front of `what` in the "service: ..." line (e.g. "workers joined"), if present.
+std::optional<unsigned long long> service_counter(const std::string& stderr_text,
+                                                  const std::string& what);
+
+class IntegrationTest : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+
+  const fs::path& dir() const { return temp_->path(); }
+
+  /// Starts `binary args` with stdout/stderr in DIR/<name>.stdout / .stderr.
+  std::unique_ptr<Process> start(const fs::path& binary, const std::string& name,
+                                 std::vector<std::string> args,
+                                 const std::vector<std::string>& extra_env = {},
+                                 bool own_process_group = false);
+  std::unique_ptr<Process> start_master(const std::string& name, std::vector<std::string> args) {
+    return start(master_binary(), name, std::move(args));
+  }
+  /// Runs a master to its end (bounded by `timeout`).
+  std::unique_ptr<Process> run_master(const std::string& name, std::vector<std::string> args,
+                                      std::chrono::milliseconds timeout = 60s);
+
+  /// An undisturbed run of `spec` into DIR/<name>; asserts that it succeeded. Returns its dir.
+  fs::path reference_run(const std::string& name, const RunSpec& spec);
+
+  /// Waits (bounded) until the process's stdout shows generation >= `generation`; false if the
+  /// process ended or the time ran out first.
+  bool wait_for_generation(Process& process, unsigned generation,
+                           std::chrono::milliseconds timeout = 30s);
+
+  /// Starts `spec` into `out` and delivers `sig` once generation >= `at_generation` is shown;
+  /// returns the process (not yet waited for). Fails the test if the run ended before.
+  std::unique_ptr<Process> start_and_signal(const std::string& name, const fs::path& out,
+                                            const RunSpec& spec, unsigned at_generation, int sig);
+
+  /// Expects archive.csv byte-identical and history.csv identical but for elapsed_s.
+  void expect_same_results(const fs::path& expected, const fs::path& actual);
+
+ private:
+  std::unique_ptr<TempDir> temp_;
+};
+
+}  // namespace longjump::it

@@ -1,0 +1,422 @@
+// DESIGN.md §2, §5, §7: workers come and go (killed local workers are replaced, remote workers
+// join late), garbage on the master's socket is counted and dropped, and a worker fed garbage by
+// a (fake) master drops it too; none of it changes the results.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <random>
+#include <thread>
+#include <zmq.hpp>
+
+#include "common/config.hpp"
+#include "common/envelope.hpp"
+#include "common/genome.hpp"
+#include "common/problem_info.hpp"
+#include "tests/integration/harness.hpp"
+
+namespace longjump::it {
+namespace {
+
+class Faults : public IntegrationTest {
+ protected:
+  // Starts a master bound to a free 127.0.0.1 port and waits until it listens. The port may be
+  // taken between free_tcp_port() and the master's bind: then another port is tried (bounded).
+  std::unique_ptr<Process> start_bound_master(const RunSpec& spec, const fs::path& out,
+                                              std::string& endpoint) {
+    for (int attempt = 1;; ++attempt) {
+      endpoint = "tcp://127.0.0.1:" + std::to_string(free_tcp_port());
+      std::vector<std::string> args = spec.args(out);
+      args.insert(args.end(), {"--bind", endpoint});
+      auto master = start_master("master" + std::to_string(attempt), args);
+      wait_until(
+          [&] {
+            return master->stderr_text().find("master listening on " + endpoint) != std::string::npos ||
+                   !master->running();
+          },
+          15s);
+      if (master->running()) return master;
+      const bool port_taken = master->stderr_text().find("in use") != std::string::npos;
+      if (!port_taken || attempt == 3) {
+        ADD_FAILURE() << "the master did not start listening: " << master->describe();
+        return master;
+      }
+      std::error_code ec;
+      fs::remove_all(out, ec);
+    }
+  }
+};
+
+TEST_F(Faults, LocalWorkerKilledMidTaskIsReplacedAndResultsAreIdentical) {
+  RunSpec spec;
+  spec.seed = 21;
+  spec.generations = 12;
+  spec.delay_ms = 50;  // every task takes 50 ms: a worker is killed in the middle of one
+  spec.local_workers = 2;
+  RunSpec reference = spec;
+  reference.delay_ms = 0;
+  const fs::path expected = reference_run("reference", reference);
+  ASSERT_FALSE(HasFailure());
+
+  const fs::path out = dir() / "run";
+  auto master = start_master("run", spec.args(out));
+  ASSERT_TRUE(wait_for_generation(*master, 3)) << master->describe();
+  std::vector<pid_t> workers;
+  wait_until(
+      [&] {
+        workers = children_of(master->pid(), "longjump-worke");
+        return workers.size() == 2 || !master->running();
+      },
+      15s);
+  ASSERT_EQ(workers.size(), 2u) << master->describe();
+  // Kill it just after a generation boundary: the next generation's tasks were handed out at
+  // once (2 per worker slot), so the victim dies 25 ms into a 50 ms task with another queued.
+  const unsigned boundary = last_generation(master->stdout_text()) + 1;
+  ASSERT_TRUE(wait_for_generation(*master, boundary)) << master->describe();
+  std::this_thread::sleep_for(25ms);
+  const pid_t victim = workers.front();
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+
+  // The master reaps it and starts a replacement.
+  std::vector<pid_t> now;
+  const bool replaced = wait_until(
+      [&] {
+        now = children_of(master->pid(), "longjump-worke");
+        return (now.size() == 2 && std::find(now.begin(), now.end(), victim) == now.end()) ||
+               !master->running();
+      },
+      15s);
+  EXPECT_TRUE(replaced && now.size() == 2 &&
+              std::find(now.begin(), now.end(), victim) == now.end())
+      << "no replacement for the killed worker " << victim << ": " << master->describe();
+
+  const ExitStatus status = master->wait(90s);
+  ASSERT_TRUE(status.ok()) << master->describe();
+  const std::string err = master->stderr_text();
+  EXPECT_NE(err.find("local worker pid " + std::to_string(victim) + " killed by signal 9"),
+            std::string::npos)
+      << err;
+  EXPECT_GE(service_counter(err, "lost").value_or(0), 1u) << err;
+  EXPECT_GE(service_counter(err, "tasks re-dispatched").value_or(0), 1u) << err;
+  EXPECT_GE(service_counter(err, "workers joined").value_or(0), 3u) << err;
+  expect_same_results(expected, out);
+}
+
+TEST_F(Faults, RemoteWorkersJoiningLateServeTheRunAndExitOnShutdown) {
+  RunSpec spec;
+  spec.seed = 31;
+  spec.generations = 20;
+  spec.delay_ms = 20;
+  spec.local_workers = 0;
+  RunSpec reference = spec;
+  reference.delay_ms = 0;
+  reference.local_workers = 2;
+  const fs::path expected = reference_run("reference", reference);
+  ASSERT_FALSE(HasFailure());
+
+  const fs::path out = dir() / "run";
+  std::string endpoint;
+  auto master = start_bound_master(spec, out, endpoint);
+  ASSERT_FALSE(HasFailure());
+  // The workers die with this test process should it crash (they are not the master's).
+  const std::vector<std::string> env = {"LONGJUMP_EXIT_WITH_PARENT=" + std::to_string(::getpid())};
+  auto first = start(worker_binary(), "worker1", {"--connect", endpoint}, env);
+  ASSERT_TRUE(wait_for_generation(*master, 2)) << master->describe() << first->describe();
+  std::this_thread::sleep_for(2s);  // "a couple of seconds late"
+  ASSERT_TRUE(master->running()) << "the run ended before the second worker came: "
+                                 << master->describe();
+  auto second = start(worker_binary(), "worker2", {"--connect", endpoint, "--slots", "2"}, env);
+
+  const ExitStatus status = master->wait(60s);
+  ASSERT_TRUE(status.ok()) << master->describe();
+  // The master's Shutdown ends both workers with exit code 0.
+  EXPECT_TRUE(first->wait(20s).ok()) << first->describe();
+  EXPECT_TRUE(second->wait(20s).ok()) << second->describe();
+  EXPECT_NE(first->stderr_text().find("master shut the run down"), std::string::npos)
+      << first->describe();
+  EXPECT_NE(second->stderr_text().find("master shut the run down"), std::string::npos)
+      << second->describe();
+
+  const std::string progress = master->stdout_text();
+  EXPECT_NE(progress.find("workers 1 "), std::string::npos) << progress;
+  EXPECT_NE(progress.find("workers 2 "), std::string::npos) << progress;
+  EXPECT_EQ(service_counter(master->stderr_text(), "workers joined").value_or(0), 2u)
+      << master->describe();
+  expect_same_results(expected, out);
+}
+
+// A DEALER of the test's own, with a bounded receive.
+zmq::socket_t dealer(zmq::context_t& context, const std::string& identity, const std::string& endpoint) {
+  zmq::socket_t socket(context, zmq::socket_type::dealer);
+  socket.set(zmq::sockopt::linger, 1000);
+  socket.set(zmq::sockopt::rcvtimeo, 200);
+  socket.set(zmq::sockopt::routing_id, identity);
+  socket.connect(endpoint);
+  return socket;
+}
+
+// Receives until a Reject arrives or `timeout` passes; returns its reason, or nullopt.
+std::optional<std::string> await_reject(zmq::socket_t& socket, std::chrono::milliseconds timeout) {
+  std::optional<std::string> reason;
+  wait_until(
+      [&] {
+        zmq::message_t frame;
+        if (!socket.recv(frame, zmq::recv_flags::none)) return false;
+        const DecodedEnvelope decoded = decode_envelope(frame.to_string_view());
+        if (decoded.envelope && decoded.envelope->has_reject()) reason = decoded.envelope->reject().reason();
+        return reason.has_value();
+      },
+      timeout, 0ms);
+  return reason;
+}
+
+std::string random_bytes(std::size_t n, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::string bytes(n, '\0');
+  for (auto& b : bytes) b = static_cast<char>(rng() & 0xFFu);
+  return bytes;
+}
+
+std::string wrong_version_hello() {
+  v1::Envelope envelope;
+  envelope.set_protocol_version(static_cast<v1::ProtocolVersion>(2));
+  envelope.mutable_hello()->set_worker_id("integration-test-imposter");
+  envelope.mutable_hello()->set_slots(1);
+  return envelope.SerializeAsString();  // not encode_envelope: that would stamp the right version
+}
+
+TEST_F(Faults, GarbageFramesAreCountedAndDroppedWithoutHarm) {
+  RunSpec spec;
+  spec.seed = 41;
+  spec.generations = 15;
+  spec.delay_ms = 20;  // ~6 s with one worker: the garbage arrives mid-run
+  spec.local_workers = 1;
+  RunSpec reference = spec;
+  reference.delay_ms = 0;
+  reference.local_workers = 2;
+  const fs::path expected = reference_run("reference", reference);
+  ASSERT_FALSE(HasFailure());
+
+  const fs::path out = dir() / "run";
+  std::string endpoint;
+  auto master = start_bound_master(spec, out, endpoint);
+  ASSERT_FALSE(HasFailure());
+  ASSERT_TRUE(wait_for_generation(*master, 1)) << master->describe();
+
+  zmq::context_t context;
+  unsigned reached_application = 0;  // garbage messages the master's code must see and drop
+  {
+    // One peer that never says Hello sends several kinds of garbage, in order.
+    zmq::socket_t a = dealer(context, "it-garbage-a", endpoint);
+    std::string junk = random_bytes(1000, 1);
+    junk[0] = '\x07';  // field 0, wire type 7: never a valid protobuf
+    a.send(zmq::buffer(junk), zmq::send_flags::none);
+    ++reached_application;
+    // A multi-frame message, even one starting with a valid Hello, is not a longjump message
+    // (and must not register the peer: the Result below is still from a stranger).
+    v1::Envelope hello;
+    hello.mutable_hello()->set_worker_id("integration-test-multiframe");
+    hello.mutable_hello()->set_slots(1);
+    a.send(zmq::buffer(encode_envelope(hello)), zmq::send_flags::sndmore);
+    a.send(zmq::buffer(std::string("second frame")), zmq::send_flags::none);
+    ++reached_application;
+    v1::Envelope result;
+    result.mutable_result()->set_task_id(12345);
+    result.mutable_result()->set_status(v1::OK);
+    result.mutable_result()->add_objectives(0.0);
+    result.mutable_result()->add_objectives(0.0);
+    a.send(zmq::buffer(encode_envelope(result)), zmq::send_flags::none);
+    ++reached_application;
+    // An empty frame parses as an Envelope of protocol version 0: rejected.
+    a.send(zmq::buffer(std::string()), zmq::send_flags::none);
+    ++reached_application;
+    a.send(zmq::buffer(wrong_version_hello()), zmq::send_flags::none);
+    ++reached_application;
+    // Frames are handled in order: the second Reject proves all of the above were read.
+    const auto first_reject = await_reject(a, 15s);
+    ASSERT_TRUE(first_reject.has_value()) << "no Reject for the empty frame: " << master->describe();
+    const auto second_reject = await_reject(a, 15s);
+    ASSERT_TRUE(second_reject.has_value())
+        << "no Reject for protocol version 2: " << master->describe();
+    EXPECT_NE(second_reject->find("protocol version 2"), std::string::npos) << *second_reject;
+
+    // A frame over the 4 MiB cap: ZeroMQ (maxmsgsize) cuts the connection before the master's
+    // code sees it, so it is not counted here.
+    zmq::socket_t b = dealer(context, "it-garbage-huge", endpoint);
+    b.send(zmq::buffer(random_bytes(5 * 1024 * 1024, 2)), zmq::send_flags::none);
+
+    // Raw TCP bytes that are not even ZMTP.
+    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    ASSERT_GE(fd, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    address.sin_port = htons(static_cast<std::uint16_t>(std::stoi(endpoint.substr(endpoint.rfind(':') + 1))));
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+    const std::string noise = random_bytes(64 * 1024, 3);
+    (void)::send(fd, noise.data(), noise.size(), MSG_NOSIGNAL);  // the master may hang up early
+    std::this_thread::sleep_for(200ms);
+    ::close(fd);
+
+    // After all that the master still answers: another stranger gets its Reject.
+    zmq::socket_t c = dealer(context, "it-garbage-after", endpoint);
+    c.send(zmq::buffer(wrong_version_hello()), zmq::send_flags::none);
+    ++reached_application;
+    ASSERT_TRUE(await_reject(c, 15s).has_value())
+        << "the master stopped answering after the huge frame / raw TCP: " << master->describe();
+    EXPECT_TRUE(master->running()) << "garbage ended the run early: " << master->describe();
+  }
+
+  const ExitStatus status = master->wait(60s);
+  ASSERT_TRUE(status.ok()) << master->describe();
+  const std::string err = master->stderr_text();
+  const auto dropped = dropped_frames(err);
+  ASSERT_TRUE(dropped.has_value()) << "no \"service: N frames dropped\" line: " << err;
+  EXPECT_GE(*dropped, reached_application) << err;
+  EXPECT_GE(service_counter(err, "workers rejected").value_or(0), 3u) << err;
+  EXPECT_NE(err.find("not a protobuf Envelope"), std::string::npos) << err;
+  EXPECT_NE(err.find("(expected 1)"), std::string::npos) << err;
+  EXPECT_NE(err.find("has not said Hello"), std::string::npos) << err;
+  expect_same_results(expected, out);
+}
+
+
+// The other direction: a fake master (a ROUTER of the test's own) feeds a real worker garbage
+// between the valid messages of a conversation. The worker drops the garbage, still evaluates the
+// one real task correctly, and exits 0 on Shutdown.
+class FakeMaster {
+ public:
+  explicit FakeMaster(zmq::context_t& context) : router_(context, zmq::socket_type::router) {
+    router_.set(zmq::sockopt::linger, 1000);
+    router_.set(zmq::sockopt::rcvtimeo, 100);
+    router_.bind("tcp://127.0.0.1:*");
+    endpoint_ = router_.get(zmq::sockopt::last_endpoint);
+  }
+  const std::string& endpoint() const { return endpoint_; }
+  const std::string& peer() const { return peer_; }
+
+  // The next envelope from the worker that is not a Heartbeat, within `timeout`.
+  std::optional<v1::Envelope> next(std::chrono::milliseconds timeout) {
+    std::optional<v1::Envelope> got;
+    wait_until(
+        [&] {
+          zmq::message_t identity, body;
+          if (!router_.recv(identity, zmq::recv_flags::none)) return false;
+          if (!identity.more() || !router_.recv(body, zmq::recv_flags::none)) return false;
+          peer_ = identity.to_string();
+          const DecodedEnvelope decoded = decode_envelope(body.to_string_view());
+          if (!decoded.envelope || decoded.envelope->has_heartbeat()) return false;
+          got = *decoded.envelope;
+          return true;
+        },
+        timeout, 0ms);
+    return got;
+  }
+  void send_frames(const std::vector<std::string>& frames) {
+    router_.send(zmq::buffer(peer_), zmq::send_flags::sndmore);
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      router_.send(zmq::buffer(frames[i]),
+                   i + 1 < frames.size() ? zmq::send_flags::sndmore : zmq::send_flags::none);
+    }
+  }
+  void send(const v1::Envelope& envelope) { send_frames({encode_envelope(envelope)}); }
+
+ private:
+  zmq::socket_t router_;
+  std::string endpoint_;
+  std::string peer_;
+};
+
+v1::Envelope task_envelope(std::uint64_t id, const std::string& hash, const std::string& genome) {
+  v1::Envelope e;
+  e.mutable_task()->set_task_id(id);
+  e.mutable_task()->set_attempt(1);
+  e.mutable_task()->set_config_hash(hash);
+  e.mutable_task()->set_genome(genome);
+  return e;
+}
+
+TEST_F(Faults, WorkerDropsGarbageFromItsMasterAndStillServes) {
+  RunConfig layered = load_preset("zdt1");
+  layered.set_population(20);
+  const RunConfig config = make_effective(layered);
+  const std::string hash = config_hash(config);
+  const std::string genome = pack_bits(Bits(problem_info(config).layout.total_bits(), 0));
+
+  zmq::context_t context;
+  FakeMaster master(context);
+  const std::vector<std::string> env = {"LONGJUMP_EXIT_WITH_PARENT=" + std::to_string(::getpid())};
+  auto worker = start(worker_binary(), "worker", {"--connect", master.endpoint()}, env);
+
+  const auto hello = master.next(15s);
+  ASSERT_TRUE(hello && hello->has_hello()) << worker->describe();
+  EXPECT_EQ(hello->hello().slots(), 1u);
+
+  unsigned garbage = 0;
+  std::string junk = random_bytes(500, 4);
+  junk[0] = '\x07';
+  master.send_frames({junk});
+  ++garbage;
+  master.send_frames({std::string()});  // protocol version 0
+  ++garbage;
+  v1::Envelope other_version;
+  other_version.set_protocol_version(static_cast<v1::ProtocolVersion>(2));
+  other_version.mutable_heartbeat();
+  master.send_frames({other_version.SerializeAsString()});
+  ++garbage;
+  v1::Envelope out_of_protocol;  // a Hello is what workers send, not what they receive
+  out_of_protocol.mutable_hello()->set_worker_id("the master?");
+  out_of_protocol.mutable_hello()->set_slots(1);
+  master.send(out_of_protocol);
+  ++garbage;
+
+  v1::Envelope welcome;
+  welcome.mutable_welcome()->set_heartbeat_interval_s(1.0);
+  welcome.mutable_welcome()->set_heartbeat_liveness(3);
+  master.send(welcome);
+  // A longjump message is one frame: two Tasks glued into one message are not two tasks.
+  master.send_frames({encode_envelope(task_envelope(100, hash, genome)),
+                      encode_envelope(task_envelope(101, hash, genome))});
+  master.send(task_envelope(7, hash, genome));
+
+  const auto request = master.next(15s);
+  ASSERT_TRUE(request && request->has_config_request()) << worker->describe();
+  EXPECT_EQ(request->config_request().config_hash(), hash);
+  v1::Envelope reply;
+  reply.mutable_config_reply()->set_config_hash(hash);
+  *reply.mutable_config_reply()->mutable_config() = config;
+  master.send(reply);
+
+  std::vector<std::uint64_t> answered;
+  std::optional<v1::Result> result;
+  while (const auto next = master.next(result ? 500ms : 15000ms)) {
+    if (!next->has_result()) continue;
+    answered.push_back(next->result().task_id());
+    if (next->result().task_id() == 7) result = next->result();
+  }
+  ASSERT_TRUE(result.has_value()) << worker->describe();
+  EXPECT_EQ(answered, std::vector<std::uint64_t>{7})
+      << "the worker answered tasks from a multi-frame message";
+  EXPECT_EQ(result->attempt(), 1u);
+  EXPECT_EQ(result->status(), v1::OK) << result->error();
+  ASSERT_EQ(result->objectives_size(), 2);
+  EXPECT_EQ(result->objectives(0), 0.0);  // ZDT1 at x = 0: f1 = 0, g = 1, f2 = 1
+  EXPECT_EQ(result->objectives(1), 1.0);
+
+  v1::Envelope shutdown;
+  shutdown.mutable_shutdown()->set_reason("integration test over");
+  master.send(shutdown);
+  EXPECT_TRUE(worker->wait(15s).ok()) << worker->describe();
+  const std::string err = worker->stderr_text();
+  std::size_t logged = 0;
+  for (std::size_t at = err.find("dropped a"); at != std::string::npos; at = err.find("dropped a", at + 1)) {
+    ++logged;
+  }
+  EXPECT_GE(logged, garbage) << err;
+}
+
+}  // namespace
+}  // namespace longjump::it
