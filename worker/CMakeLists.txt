@@ -5,6 +5,7 @@ add_library(longjump_sim STATIC
   sim/activation_spline.cpp
   sim/benchmark_problems.cpp
   sim/dem/dem_world.cpp
+  sim/dem/settled_bed.cpp
   sim/body_model.cpp
   sim/body_state.cpp
   sim/flight.cpp

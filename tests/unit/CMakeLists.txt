@@ -9,3 +9,4 @@ longjump_test(test_benchmark_problems LABEL unit SOURCES test_benchmark_problems
 longjump_test(test_muscle LABEL unit SOURCES test_muscle.cpp test_activation_spline.cpp LIBS longjump_sim)
 longjump_test(test_body LABEL unit SOURCES test_body.cpp LIBS longjump_sim)
 longjump_test(test_dem LABEL unit SOURCES test_dem.cpp LIBS longjump_sim)
+longjump_test(test_sand_bed LABEL unit SOURCES test_sand_bed.cpp LIBS longjump_sim)

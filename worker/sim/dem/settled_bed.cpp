@@ -1,0 +1,109 @@
+#include "worker/sim/dem/settled_bed.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "common/rng.hpp"
+
+namespace longjump::sim::dem {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+// The pour fills this much more height than the settled bed needs, so that cutting level at
+// y = 0 leaves a full surface.
+constexpr double kOverfill = 1.25;
+constexpr double kExpectedPacking = 0.82;
+
+double max_speed(const Particles& p) {
+  double v2 = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) v2 = std::max(v2, p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+  return std::sqrt(v2);
+}
+
+// Steps until every disk is slower than the threshold (checked every few steps) or the limit.
+void settle(DemWorld& world, double dt, double limit_s, double speed, SettledBed& bed) {
+  const auto limit = static_cast<std::uint64_t>(limit_s / dt);
+  for (std::uint64_t s = 0; s < limit; ++s) {
+    world.step(dt);
+    ++bed.steps;
+    bed.settle_time_s += dt;
+    if (s % 50 == 49 && max_speed(world.particles()) < speed) {
+      bed.settled = true;
+      return;
+    }
+  }
+  bed.settled = max_speed(world.particles()) < speed;
+}
+
+}  // namespace
+
+double disk_mass_kg(const BedSpec& spec, double radius_m) {
+  return spec.particle_density_kg_m3 * kPi * radius_m * radius_m * spec.out_of_plane_depth_m;
+}
+
+double bed_time_step_s(const BedSpec& spec) {
+  if (spec.dt_s > 0) return spec.dt_s;
+  return spec.contact.contact_duration_s(disk_mass_kg(spec, spec.min_radius_m) / 2) / 20;
+}
+
+SettledBed settle_bed(const BedSpec& spec) {
+  if (!(spec.min_radius_m > 0 && spec.min_radius_m <= spec.max_radius_m)) {
+    throw std::invalid_argument("sand radii: need 0 < min_radius_m <= max_radius_m");
+  }
+  if (!(spec.length_m > 4 * spec.max_radius_m && spec.depth_m > 4 * spec.max_radius_m)) {
+    throw std::invalid_argument("sand bed: length and depth must be at least 4 disk radii");
+  }
+  Rng rng(spec.seed, 0x5a4d);
+  const double r_max = spec.max_radius_m;
+  const double spacing = 2.2 * r_max;
+  const auto columns = static_cast<std::size_t>((spec.length_m - 2 * r_max) / spacing) + 1;
+  const double mean_r = 0.5 * (spec.min_radius_m + spec.max_radius_m);
+  const double needed = kOverfill * spec.length_m * spec.depth_m * kExpectedPacking / (kPi * mean_r * mean_r);
+  const auto rows = static_cast<std::size_t>(needed / static_cast<double>(columns)) + 1;
+
+  Particles p;
+  for (std::size_t row = 0; row < rows; ++row) {
+    for (std::size_t col = 0; col < columns; ++col) {
+      const double r = spec.min_radius_m + (spec.max_radius_m - spec.min_radius_m) * rng.uniform01();
+      const double jitter = (rng.uniform01() - 0.5) * 0.2 * r_max;
+      const double x = r_max + spacing * static_cast<double>(col) + jitter;
+      const double y = -spec.depth_m + r_max + spacing * static_cast<double>(row);
+      p.add(x, y, r, disk_mass_kg(spec, r));
+    }
+  }
+  const std::vector<Wall> box = {{0, -spec.depth_m, 0, 1}, {0, 0, 1, 0}, {spec.length_m, 0, -1, 0}};
+  ContactParams pouring = spec.contact;
+  pouring.friction = spec.pour_friction;
+  DemWorld world(pouring, spec.gravity_mps2, box, std::move(p));
+  const double dt = bed_time_step_s(spec);
+  SettledBed bed;
+  bed.length_m = spec.length_m;
+  bed.depth_m = spec.depth_m;
+  settle(world, dt, spec.settle_time_limit_s, spec.settle_speed_mps, bed);
+
+  // Cut level with the surface and let the top layer settle again without the weight above.
+  const Particles& settled = world.particles();
+  Particles kept;
+  for (std::size_t i = 0; i < settled.size(); ++i) {
+    if (settled.y[i] + settled.radius[i] <= 0) kept.add(settled.x[i], settled.y[i], settled.radius[i], settled.mass[i]);
+  }
+  DemWorld cut(spec.contact, spec.gravity_mps2, box, std::move(kept));
+  settle(cut, dt, spec.settle_time_limit_s, spec.settle_speed_mps, bed);
+  bed.particles = cut.particles();
+  for (std::size_t i = 0; i < bed.particles.size(); ++i) {
+    bed.particles.vx[i] = bed.particles.vy[i] = bed.particles.omega[i] = 0;
+  }
+  return bed;
+}
+
+double packing_fraction(const Particles& p, double x0, double x1, double y0, double y1) {
+  double area = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.x[i] >= x0 && p.x[i] <= x1 && p.y[i] >= y0 && p.y[i] <= y1) area += kPi * p.radius[i] * p.radius[i];
+  }
+  return area / ((x1 - x0) * (y1 - y0));
+}
+
+}  // namespace longjump::sim::dem

@@ -1,0 +1,54 @@
+// A settled sand bed: disks poured into a box (floor and two end walls) on a jittered grid,
+// settled under gravity until every disk is slower than a threshold, then cut level with the
+// sand surface y = 0. Deterministic: the radii and jitter come from Rng(seed, stream) and the
+// DEM is bit-reproducible, so a config's bed is the same on every worker (which caches it by
+// the config's hash; settling never runs per evaluation).
+//
+// Must never: depend on anything but the BedSpec.
+#pragma once
+
+#include <cstdint>
+
+#include "worker/sim/dem/dem_world.hpp"
+
+namespace longjump::sim::dem {
+
+struct BedSpec {
+  double length_m = 0.5;              // along x, from x = 0
+  double depth_m = 0.3;               // the bed fills y in [-depth, 0]
+  double min_radius_m = 0.004;
+  double max_radius_m = 0.006;
+  double particle_density_kg_m3 = 2650;
+  double out_of_plane_depth_m = 0.01;  // disks are cylinders of this length
+  ContactParams contact;
+  double gravity_mps2 = 9.81;
+  double dt_s = 0;                    // 0: t_c / 20 of the lightest pair
+  double settle_time_limit_s = 2.0;   // at most this much settling
+  double settle_speed_mps = 0.005;    // settled when every disk is slower
+  std::uint64_t seed = 1;
+  // Friction while pouring: a raked, compacted pit is denser than loose frictional disks settle
+  // to by themselves. The cut bed then settles again with the real friction.
+  double pour_friction = 0.1;
+};
+
+struct SettledBed {
+  Particles particles;       // x in [0, length], y in [-depth, 0] (centres; tops below 0)
+  double length_m = 0;
+  double depth_m = 0;
+  double settle_time_s = 0;  // simulated time the settling took
+  std::uint64_t steps = 0;
+  bool settled = false;      // reached settle_speed_mps within the time limit
+};
+
+/// The mass of a disk of radius r under the spec (density x pi r^2 x out-of-plane depth).
+double disk_mass_kg(const BedSpec& spec, double radius_m);
+
+/// The integration step: spec.dt_s, or t_c / 20 of two of the lightest disks.
+double bed_time_step_s(const BedSpec& spec);
+
+SettledBed settle_bed(const BedSpec& spec);
+
+/// Solid area fraction of the disks whose centres lie in [x0, x1] x [y0, y1].
+double packing_fraction(const Particles& particles, double x0, double x1, double y0, double y1);
+
+}  // namespace longjump::sim::dem
