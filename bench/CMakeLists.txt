@@ -1,3 +1,7 @@
 add_executable(bench_body bench_body.cpp)
 target_link_libraries(bench_body PRIVATE longjump_sim benchmark::benchmark)
 longjump_target_warnings(bench_body)
+
+add_executable(bench_dem bench_dem.cpp)
+target_link_libraries(bench_dem PRIVATE longjump_sim benchmark::benchmark benchmark::benchmark_main)
+longjump_target_warnings(bench_dem)
