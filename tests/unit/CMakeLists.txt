@@ -10,3 +10,4 @@ longjump_test(test_muscle LABEL unit SOURCES test_muscle.cpp test_activation_spl
 longjump_test(test_body LABEL unit SOURCES test_body.cpp LIBS longjump_sim)
 longjump_test(test_dem LABEL unit SOURCES test_dem.cpp LIBS longjump_sim)
 longjump_test(test_sand_bed LABEL unit SOURCES test_sand_bed.cpp LIBS longjump_sim)
+longjump_test(test_capsule_contact LABEL unit SOURCES test_capsule_contact.cpp LIBS longjump_sim)
