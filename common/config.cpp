@@ -143,6 +143,35 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!sim->has_trace_interval_s()) sim->set_trace_interval_s(0.005);
   check_range("simulation.duration_s", sim->duration_s(), 1e-3, 60.0);
   check_range("simulation.control_spacing_s", sim->control_spacing_s(), 1e-3, sim->duration_s());
+
+  auto* sand = c.mutable_sand();
+  if (!sand->has_mode()) sand->set_mode(v1::FLOATING);
+  if (sand->mode() == v1::SAND_MODE_UNSPECIFIED) fail("sand.mode", "unspecified", "FLOATING, FULL, NONE");
+  if (!sand->has_min_radius_m()) sand->set_min_radius_m(0.008);
+  if (!sand->has_max_radius_m()) sand->set_max_radius_m(0.012);
+  if (!sand->has_particle_density_kg_m3()) sand->set_particle_density_kg_m3(2650);
+  if (!sand->has_out_of_plane_depth_m()) sand->set_out_of_plane_depth_m(0.02);
+  if (!sand->has_normal_stiffness_n_per_m()) sand->set_normal_stiffness_n_per_m(1e6);
+  if (!sand->has_tangential_stiffness_ratio()) sand->set_tangential_stiffness_ratio(2.0 / 7.0);
+  if (!sand->has_restitution()) sand->set_restitution(0.4);
+  if (!sand->has_friction()) sand->set_friction(0.5);
+  if (!sand->has_rolling_friction()) sand->set_rolling_friction(0.2);
+  if (!sand->has_pour_friction()) sand->set_pour_friction(0.1);
+  if (!sand->has_steps_per_contact()) sand->set_steps_per_contact(20);
+  if (!sand->has_pit_depth_m()) sand->set_pit_depth_m(0.3);
+  if (!sand->has_pit_start_m()) sand->set_pit_start_m(3.0);
+  if (!sand->has_pit_length_m()) sand->set_pit_length_m(6.0);
+  if (!sand->has_window_length_m()) sand->set_window_length_m(1.5);
+  if (!sand->has_window_lead_m()) sand->set_window_lead_m(0.3);
+  if (!sand->has_bed_seed()) sand->set_bed_seed(1);
+  if (!sand->has_settle_time_limit_s()) sand->set_settle_time_limit_s(2.0);
+  if (!sand->has_settle_speed_mps()) sand->set_settle_speed_mps(0.005);
+  if (!sand->has_body_stiffness_n_per_m()) sand->set_body_stiffness_n_per_m(1e6);
+  if (!sand->has_body_restitution()) sand->set_body_restitution(0.2);
+  if (!sand->has_body_friction()) sand->set_body_friction(0.6);
+  if (!sand->has_body_width_m()) sand->set_body_width_m(0.3);
+  if (!sand->has_coupling_margin_m()) sand->set_coupling_margin_m(0.05);
+  if (!sand->has_escape_distance_m()) sand->set_escape_distance_m(3.0);
 }
 
 // Parses a mutation rate "1/L" or a decimal in [0, 1]; returns NaN for "1/L".
@@ -262,9 +291,6 @@ RunConfig make_effective(const RunConfig& layered) {
            "0 for problem longjump (the delay stands in for a simulation)");
     }
     fill_longjump_defaults(c);
-    auto* sand = c.mutable_sand();
-    if (!sand->has_mode()) sand->set_mode(v1::FLOATING);
-    if (sand->mode() == v1::SAND_MODE_UNSPECIFIED) fail("sand.mode", "unspecified", "FLOATING, FULL, NONE");
   }
 
   if (!c.has_population()) c.set_population(30);

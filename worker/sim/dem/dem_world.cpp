@@ -113,6 +113,11 @@ void DemWorld::find_contacts() {
   while ((span_x / cell + 1) * (span_y / cell + 1) > 4.0 * static_cast<double>(n) + 16) cell *= 2;
   const auto nx = static_cast<std::size_t>(span_x / cell) + 1;
   const auto ny = static_cast<std::size_t>(span_y / cell) + 1;
+  grid_x0_ = min_x;
+  grid_y0_ = min_y;
+  cell_ = cell;
+  nx_ = nx;
+  ny_ = ny;
   cell_of_.resize(n);
   start_.assign(nx * ny + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -133,7 +138,8 @@ void DemWorld::find_contacts() {
            (previous_[history].i < i || (previous_[history].i == i && previous_[history].j < j))) {
       ++history;
     }
-    if (history < previous_.size() && previous_[history].i == i && previous_[history].j == j) {
+    const bool forgotten = !forget_.empty() && (forget_[i] != 0 || (j < n && forget_[j] != 0));
+    if (!forgotten && history < previous_.size() && previous_[history].i == i && previous_[history].j == j) {
       c.tangential_spring_m = previous_[history].tangential_spring_m;
     }
     contacts_.push_back(c);
@@ -164,9 +170,23 @@ void DemWorld::find_contacts() {
       if (dist < p_.radius[i]) add_contact(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n + w));
     }
   }
+  forget_.clear();
 }
 
-void DemWorld::compute_forces(double dt) {
+void DemWorld::place(const std::vector<std::uint32_t>& indices, const std::vector<double>& x,
+                     const std::vector<double>& y) {
+  forget_.assign(p_.size(), 0);
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const std::uint32_t i = indices[k];
+    p_.x[i] = x[k];
+    p_.y[i] = y[k];
+    p_.vx[i] = p_.vy[i] = p_.omega[i] = 0;
+    forget_[i] = 1;
+  }
+  forces_valid_ = false;
+}
+
+void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& external) {
   const std::size_t n = p_.size();
   for (std::size_t i = 0; i < n; ++i) {
     p_.fx[i] = 0;
@@ -216,12 +236,13 @@ void DemWorld::compute_forces(double dt) {
     }
     ++contact_evaluations_;
   }
+  if (external) external(p_);
 }
 
-void DemWorld::step(double dt) {
+void DemWorld::step(double dt, const std::function<void(Particles&)>& external) {
   const std::size_t n = p_.size();
   if (!forces_valid_) {
-    compute_forces(dt);
+    compute_forces(dt, external);
     forces_valid_ = true;
   }
   old_fx_.assign(p_.fx.begin(), p_.fx.end());
@@ -242,7 +263,7 @@ void DemWorld::step(double dt) {
     p_.vy[i] += half * p_.fy[i];
     p_.omega[i] += half_rot * p_.torque[i];
   }
-  compute_forces(dt);
+  compute_forces(dt, external);
   // Correct the prediction: v_end = v_half + dt/2 a_new.
   for (std::size_t i = 0; i < n; ++i) {
     const double half = 0.5 * dt / p_.mass[i];

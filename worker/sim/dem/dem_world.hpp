@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "worker/sim/dem/contact_law.hpp"
@@ -53,8 +54,33 @@ class DemWorld {
   DemWorld(const ContactParams& params, double gravity_mps2, std::vector<Wall> walls,
            Particles particles);
 
-  /// Advances by dt_s.
-  void step(double dt_s);
+  /// Advances by dt_s. `external`, if given, adds forces to the particles (the body's contacts)
+  /// after the contact forces of each evaluation, at the end-of-step positions.
+  void step(double dt_s, const std::function<void(Particles&)>& external = {});
+
+  /// Calls f(i) for every particle whose centre lies in the box, using the cell grid of the last
+  /// force evaluation (so it sees the positions of the last step), in ascending cell then index
+  /// order. Particles more than one cell outside the grid's bounds are not seen.
+  template <typename F>
+  void for_each_near(double x0, double y0, double x1, double y1, F&& f) const {
+    if (nx_ == 0 || x1 < grid_x0_ - cell_ || y1 < grid_y0_ - cell_) return;
+    const auto clamp_cell = [](double v, std::size_t n) {
+      return v <= 0 ? std::size_t{0} : std::min(n - 1, static_cast<std::size_t>(v));
+    };
+    const std::size_t cx0 = clamp_cell((x0 - grid_x0_) / cell_, nx_), cx1 = clamp_cell((x1 - grid_x0_) / cell_, nx_);
+    const std::size_t cy0 = clamp_cell((y0 - grid_y0_) / cell_, ny_), cy1 = clamp_cell((y1 - grid_y0_) / cell_, ny_);
+    for (std::size_t cy = cy0; cy <= cy1; ++cy) {
+      for (std::size_t cx = cx0; cx <= cx1; ++cx) {
+        const std::size_t c = cy * nx_ + cx;
+        for (std::uint32_t k = start_[c]; k < start_[c + 1]; ++k) f(sorted_[k]);
+      }
+    }
+  }
+
+  /// Puts particles at new positions, at rest, forgetting their contact history (a settled block
+  /// moved by the floating window). Forces are re-evaluated before the next step.
+  void place(const std::vector<std::uint32_t>& indices, const std::vector<double>& x,
+             const std::vector<double>& y);
 
   const Particles& particles() const { return p_; }
   Particles& mutable_particles() { return p_; }
@@ -69,7 +95,7 @@ class DemWorld {
 
  private:
   void find_contacts();
-  void compute_forces(double dt_s);
+  void compute_forces(double dt_s, const std::function<void(Particles&)>& external);
 
   ContactParams params_;
   double gravity_;
@@ -84,6 +110,10 @@ class DemWorld {
   std::uint64_t steps_ = 0;
   std::uint64_t contact_evaluations_ = 0;
   bool forces_valid_ = false;
+  // The grid of the last contact search.
+  double grid_x0_ = 0, grid_y0_ = 0, cell_ = 1;
+  std::size_t nx_ = 0, ny_ = 0;
+  std::vector<std::uint8_t> forget_;  // per particle: drop its contact history at the next search
 };
 
 }  // namespace longjump::sim::dem

@@ -52,6 +52,9 @@ SettledBed settle_bed(const BedSpec& spec) {
   if (!(spec.min_radius_m > 0 && spec.min_radius_m <= spec.max_radius_m)) {
     throw std::invalid_argument("sand radii: need 0 < min_radius_m <= max_radius_m");
   }
+  if (!(spec.pour_stiffness_scale > 0 && spec.pour_stiffness_scale <= 1)) {
+    throw std::invalid_argument("sand bed: pour_stiffness_scale must be in (0, 1]");
+  }
   if (!(spec.length_m > 4 * spec.max_radius_m && spec.depth_m > 4 * spec.max_radius_m)) {
     throw std::invalid_argument("sand bed: length and depth must be at least 4 disk radii");
   }
@@ -76,21 +79,28 @@ SettledBed settle_bed(const BedSpec& spec) {
   const std::vector<Wall> box = {{0, -spec.depth_m, 0, 1}, {0, 0, 1, 0}, {spec.length_m, 0, -1, 0}};
   ContactParams pouring = spec.contact;
   pouring.friction = spec.pour_friction;
+  pouring.k_n_N_per_m *= spec.pour_stiffness_scale;
   DemWorld world(pouring, spec.gravity_mps2, box, std::move(p));
   const double dt = bed_time_step_s(spec);
   SettledBed bed;
   bed.length_m = spec.length_m;
   bed.depth_m = spec.depth_m;
-  settle(world, dt, spec.settle_time_limit_s, spec.settle_speed_mps, bed);
+  settle(world, dt / std::sqrt(spec.pour_stiffness_scale), spec.settle_time_limit_s,
+         spec.settle_speed_mps, bed);
+  const bool poured = bed.settled;
+  // At the real stiffness the bed relaxes a little (its overlaps shrink) before it is cut.
+  DemWorld stiff(spec.contact, spec.gravity_mps2, box, world.particles());
+  settle(stiff, dt, spec.final_settle_time_s, spec.settle_speed_mps, bed);
 
   // Cut level with the surface and let the top layer settle again without the weight above.
-  const Particles& settled = world.particles();
+  const Particles& settled = stiff.particles();
   Particles kept;
   for (std::size_t i = 0; i < settled.size(); ++i) {
     if (settled.y[i] + settled.radius[i] <= 0) kept.add(settled.x[i], settled.y[i], settled.radius[i], settled.mass[i]);
   }
   DemWorld cut(spec.contact, spec.gravity_mps2, box, std::move(kept));
-  settle(cut, dt, spec.settle_time_limit_s, spec.settle_speed_mps, bed);
+  settle(cut, dt, spec.final_settle_time_s, spec.settle_speed_mps, bed);
+  bed.settled = bed.settled && poured;
   bed.particles = cut.particles();
   for (std::size_t i = 0; i < bed.particles.size(); ++i) {
     bed.particles.vx[i] = bed.particles.vy[i] = bed.particles.omega[i] = 0;

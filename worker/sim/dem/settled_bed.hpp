@@ -29,6 +29,10 @@ struct BedSpec {
   // Friction while pouring: a raked, compacted pit is denser than loose frictional disks settle
   // to by themselves. The cut bed then settles again with the real friction.
   double pour_friction = 0.1;
+  // The pour settles with the stiffness scaled by this (a step 1/sqrt(scale) times longer), then
+  // the bed settles briefly at the real stiffness: the same rest state at a fraction of the cost.
+  double pour_stiffness_scale = 0.1;
+  double final_settle_time_s = 0.5;  // at most this long at the real stiffness
 };
 
 struct SettledBed {
