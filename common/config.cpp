@@ -141,6 +141,7 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!sim->has_max_joint_separation_m()) sim->set_max_joint_separation_m(1e-3);
   if (!sim->has_control_spacing_s()) sim->set_control_spacing_s(0.2);
   if (!sim->has_trace_interval_s()) sim->set_trace_interval_s(0.005);
+  if (!sim->has_sand_frame_interval_s()) sim->set_sand_frame_interval_s(0.02);
   check_range("simulation.duration_s", sim->duration_s(), 1e-3, 60.0);
   check_range("simulation.control_spacing_s", sim->control_spacing_s(), 1e-3, sim->duration_s());
 

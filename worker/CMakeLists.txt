@@ -9,8 +9,11 @@ add_library(longjump_sim STATIC
   sim/body_model.cpp
   sim/body_state.cpp
   sim/flight.cpp
+  sim/landing.cpp
   sim/multibody.cpp
-  sim/muscle.cpp)
+  sim/muscle.cpp
+  sim/sand_model.cpp
+  sim/sand_pit.cpp)
 target_include_directories(longjump_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(longjump_sim PUBLIC longjump_common Eigen3::Eigen)
 longjump_target_warnings(longjump_sim)

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <exception>
+#include <optional>
 #include <thread>
 
 #include "common/genome.hpp"
@@ -9,6 +10,8 @@
 #include "worker/sim/benchmark_problems.hpp"
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/flight.hpp"
+#include "worker/sim/landing.hpp"
+#include "worker/sim/sand_model.hpp"
 
 namespace longjump {
 namespace {
@@ -48,7 +51,10 @@ class LongjumpEvaluator final : public Evaluator {
   explicit LongjumpEvaluator(const RunConfig& effective)
       : model_(sim::build_body_model(effective)),
         layout_(problem_info(effective).layout),
-        objectives_(effective.objectives().begin(), effective.objectives().end()) {}
+        objectives_(effective.objectives().begin(), effective.objectives().end()) {
+    // The settled bed is built here, once per config: never per evaluation.
+    if (effective.sand().mode() != v1::NONE) sand_.emplace(sim::build_sand_model(effective));
+  }
 
   EvaluationOutcome evaluate(std::string_view packed_genome) const override {
     EvaluationOutcome out;
@@ -56,20 +62,36 @@ class LongjumpEvaluator final : public Evaluator {
       const Bits bits = unpack_bits(packed_genome, layout_.total_bits());
       const sim::Controls controls =
           sim::controls_from_genes(model_, decode_unit_genes(bits, layout_));
-      const sim::FlightOutcome flight = sim::simulate_flight(model_, controls, {});
-      out.counters.set_steps(flight.steps);
-      if (!flight.ok) {
-        out.error = flight.error;
-        return out;
-      }
-      if (!flight.touched_down) {
-        out.error = "the body never reached the sand surface within simulation.duration_s";
-        return out;
+      double distance = 0, effort = 0, load = 0;
+      if (sand_) {
+        const sim::LandingOutcome landing = sim::simulate_landing(model_, *sand_, controls, nullptr);
+        out.counters.set_steps(landing.steps);
+        out.counters.set_particle_steps(landing.particle_steps);
+        out.counters.set_contacts(landing.contacts);
+        if (!landing.ok) {
+          out.error = landing.error;
+          return out;
+        }
+        distance = landing.distance_m;
+        effort = landing.effort;
+        load = landing.peak_joint_load_N;
+      } else {
+        const sim::FlightOutcome flight = sim::simulate_flight(model_, controls, {});
+        out.counters.set_steps(flight.steps);
+        if (!flight.ok) {
+          out.error = flight.error;
+          return out;
+        }
+        if (!flight.touched_down) {
+          out.error = "the body never reached the sand surface within simulation.duration_s";
+          return out;
+        }
+        distance = flight.distance_m;
+        effort = flight.effort;
+        load = flight.peak_joint_load_N;
       }
       for (const int o : objectives_) {
-        out.objectives.push_back(o == v1::DISTANCE ? flight.distance_m
-                                 : o == v1::EFFORT ? flight.effort
-                                                   : flight.peak_joint_load_N);
+        out.objectives.push_back(o == v1::DISTANCE ? distance : o == v1::EFFORT ? effort : load);
       }
       out.ok = true;
     } catch (const std::exception& e) {
@@ -80,6 +102,7 @@ class LongjumpEvaluator final : public Evaluator {
 
  private:
   sim::BodyModel model_;
+  std::optional<sim::SandModel> sand_;
   GenomeLayout layout_;
   std::vector<int> objectives_;
 };
@@ -88,14 +111,17 @@ class LongjumpEvaluator final : public Evaluator {
 
 std::unique_ptr<Evaluator> make_evaluator(const RunConfig& effective) {
   if (effective.problem() != v1::LONGJUMP) return std::make_unique<BenchmarkEvaluator>(effective);
-  if (effective.sand().mode() != v1::NONE) {
-    throw ConfigError("sand.mode = " + v1::SandMode_Name(effective.sand().mode()) +
-                      " needs the DEM sand pit, which is not in this build yet (issue 4); "
-                      "allowed now: NONE (flag --sand none), which simulates the flight only");
-  }
   return std::make_unique<LongjumpEvaluator>(effective);
 }
 
-void validate_problem(const RunConfig& effective) { make_evaluator(effective); }
+void validate_problem(const RunConfig& effective) {
+  if (effective.problem() != v1::LONGJUMP) {
+    make_evaluator(effective);
+    return;
+  }
+  sim::build_body_model(effective);
+  // Every sand number is checked, but the bed is not settled here: that is the workers' job.
+  if (effective.sand().mode() != v1::NONE) sim::build_sand_model(effective, false);
+}
 
 }  // namespace longjump

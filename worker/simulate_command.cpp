@@ -12,6 +12,7 @@
 #include "common/problem_info.hpp"
 #include "worker/evaluator.hpp"
 #include "worker/sim/flight.hpp"
+#include "worker/sim/landing.hpp"
 #include "worker/sto_writer.hpp"
 
 namespace longjump {
@@ -91,6 +92,23 @@ StoTable joint_force_table(const sim::BodyModel& model, const sim::FlightTrace& 
   return t;
 }
 
+void write_sand_frame(const std::filesystem::path& path, const sim::SandSnapshot& s) {
+  std::ofstream file(path);
+  file << "# t_s = " << s.t_s << "\nx_m,y_m,radius_m,vx_mps,vy_mps\n";
+  file.precision(9);
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    file << s.x[i] << ',' << s.y[i] << ',' << s.radius[i] << ',' << s.vx[i] << ',' << s.vy[i] << '\n';
+  }
+}
+
+struct Summary {
+  bool ok = false;
+  std::string error;
+  bool touched = false;
+  double time_s = 0, x_m = 0, distance_m = 0, effort = 0, load_N = 0, separation_m = 0;
+  std::uint64_t steps = 0, particle_steps = 0, contacts = 0;
+};
+
 }  // namespace
 
 int run_simulate(const SimulateOptions& options) {
@@ -105,40 +123,64 @@ int run_simulate(const SimulateOptions& options) {
   const sim::BodyModel model = sim::build_body_model(effective);
   const sim::Controls controls = controls_for(options, effective, model);
 
-  sim::FlightTrace trace;
+  sim::LandingTrace trace;
+  Summary r;
   const auto start = std::chrono::steady_clock::now();
-  const sim::FlightOutcome flight = sim::simulate_flight(model, controls, {true, &trace});
+  if (effective.sand().mode() == v1::NONE) {
+    const sim::FlightOutcome f = sim::simulate_flight(model, controls, {true, &trace.body});
+    r = {f.ok, f.error, f.touched_down, f.first_contact_time_s, f.first_contact_x_m, f.distance_m,
+         f.effort, f.peak_joint_load_N, f.max_joint_separation_m, f.steps, 0, 0};
+  } else {
+    const sim::SandModel sand = sim::build_sand_model(effective);
+    trace.frame_interval_s = effective.simulation().sand_frame_interval_s();
+    const sim::LandingOutcome l = sim::simulate_landing(model, sand, controls, &trace);
+    r = {l.ok, l.error, l.touched_sand, l.first_contact_time_s, l.first_contact_x_m, l.distance_m,
+         l.effort, l.peak_joint_load_N, l.max_joint_separation_m, l.steps, l.particle_steps, l.contacts};
+  }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::filesystem::create_directories(options.out_dir);
-  write_sto(options.out_dir / "motion.sto", motion_table(model, trace));
-  write_sto(options.out_dir / "activations.sto", activation_table(model, trace));
-  write_sto(options.out_dir / "joint_forces.sto", joint_force_table(model, trace));
+  write_sto(options.out_dir / "motion.sto", motion_table(model, trace.body));
+  write_sto(options.out_dir / "activations.sto", activation_table(model, trace.body));
+  write_sto(options.out_dir / "joint_forces.sto", joint_force_table(model, trace.body));
+  if (!trace.frames.empty() || !trace.marks.empty()) {
+    std::filesystem::create_directories(options.out_dir / "sand");
+    char name[64];
+    for (std::size_t f = 0; f < trace.frames.size(); ++f) {
+      std::snprintf(name, sizeof name, "frame_%05zu.csv", f);
+      write_sand_frame(options.out_dir / "sand" / name, trace.frames[f]);
+    }
+    for (std::size_t m = 0; m < trace.marks.size(); ++m) {
+      std::snprintf(name, sizeof name, "mark_%05zu.csv", m);
+      write_sand_frame(options.out_dir / "sand" / name, trace.marks[m]);
+    }
+  }
 
   nlohmann::ordered_json j;
-  j["status"] = flight.ok ? "OK" : "FAILED";
-  j["error"] = flight.error;
+  j["status"] = r.ok ? "OK" : "FAILED";
+  j["error"] = r.error;
   nlohmann::ordered_json objectives = nlohmann::ordered_json::object();
   const ProblemInfo info = problem_info(effective);
   for (int i = 0; i < effective.objectives_size(); ++i) {
     const int o = effective.objectives(i);
     objectives[info.objective_columns[static_cast<std::size_t>(i)]] =
-        o == v1::DISTANCE ? flight.distance_m : o == v1::EFFORT ? flight.effort : flight.peak_joint_load_N;
+        o == v1::DISTANCE ? r.distance_m : o == v1::EFFORT ? r.effort : r.load_N;
   }
   j["objectives"] = objectives;
-  j["first_contact"] = {{"touched_down", flight.touched_down},
-                        {"time_s", flight.first_contact_time_s},
-                        {"x_m", flight.first_contact_x_m}};
-  j["max_joint_separation_m"] = flight.max_joint_separation_m;
-  j["counters"] = {{"steps", flight.steps}, {"particle_steps", 0}, {"contacts", 0}, {"wall_s", wall_s}};
+  j["first_contact"] = {{"touched_down", r.touched}, {"time_s", r.time_s}, {"x_m", r.x_m}};
+  j["landing_mark_x_m"] = r.distance_m;
+  j["max_joint_separation_m"] = r.separation_m;
+  j["counters"] = {{"steps", r.steps}, {"particle_steps", r.particle_steps},
+                   {"contacts", r.contacts}, {"wall_s", wall_s}};
   std::ofstream(options.out_dir / "objectives.json") << j.dump(2) << "\n";
 
-  std::printf("%s: first contact at t = %.4f s, x = %.4f m; effort %.6g; %llu steps in %.3f s\n"
-              "results: %s (motion.sto, activations.sto, joint_forces.sto, objectives.json)\n",
-              flight.ok ? "OK" : ("FAILED (" + flight.error + ")").c_str(), flight.first_contact_time_s,
-              flight.first_contact_x_m, flight.effort, static_cast<unsigned long long>(flight.steps),
-              wall_s, options.out_dir.c_str());
-  return flight.ok ? 0 : 1;
+  std::printf("%s: first contact at t = %.4f s, x = %.4f m; distance %.4f m; effort %.6g; "
+              "%llu steps in %.3f s\nresults: %s (motion.sto, activations.sto, joint_forces.sto, "
+              "objectives.json%s)\n",
+              r.ok ? "OK" : ("FAILED (" + r.error + ")").c_str(), r.time_s, r.x_m, r.distance_m,
+              r.effort, static_cast<unsigned long long>(r.steps), wall_s, options.out_dir.c_str(),
+              trace.frames.empty() ? "" : ", sand/");
+  return r.ok ? 0 : 1;
 }
 
 }  // namespace longjump

@@ -167,6 +167,9 @@ bool BodyIntegrator::derivative(double t_s, const std::vector<double>& y, std::v
   for (std::size_t s = 0; s < model_.segments.size(); ++s) {
     applied_[3 * s + 1] -= model_.segments[s].mass_kg * model_.gravity_mps2;
   }
+  if (external_) {
+    for (std::size_t k = 0; k < n_; ++k) applied_[k] += (*external_)[k];
+  }
   if (!solver_.accelerations(q, v, applied_.data(), baumgarte_, qdd_.data(), lambda_.data())) {
     return false;
   }

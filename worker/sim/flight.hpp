@@ -75,6 +75,9 @@ class BodyIntegrator {
   bool step(BodyState& state, double dt_s);
   /// Fills the derived fields of `state` (angles, torques, forces, reactions) at its time.
   bool evaluate(BodyState& state);
+  /// Generalised forces (3 per segment) added to every derivative evaluation until changed, e.g.
+  /// the sand's push on the body over one coupled step; nullptr for none. Not owned.
+  void set_external(const std::vector<double>* generalised_forces) { external_ = generalised_forces; }
   /// The largest joint separation of the state (constraint drift).
   double max_separation(const BodyState& state) const { return solver_.max_separation(state.q.data()); }
 
@@ -88,6 +91,7 @@ class BodyIntegrator {
   const Controls& controls_;
   bool baumgarte_;
   ConstraintSolver solver_;
+  const std::vector<double>* external_ = nullptr;
   std::size_t n_;  // dof
   std::size_t na_; // muscles with activation dynamics, else 0
   std::vector<double> y_, k1_, k2_, k3_, k4_, tmp_;

@@ -1,0 +1,238 @@
+#include "worker/sim/landing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "worker/sim/dem/capsule_contact.hpp"
+
+namespace longjump::sim {
+namespace {
+
+struct Capsule {
+  double ax, ay, bx, by;  // axis end points
+};
+
+// The segment's axis end points after moving rigidly for tau with velocity v from q.
+Capsule capsule_at(const Segment& s, const double* q, const double* v, double tau) {
+  const double x = q[0] + v[0] * tau, y = q[1] + v[1] * tau;
+  const double angle = s.rest_direction_rad + q[2] + v[2] * tau;
+  const double c = std::cos(angle), sn = std::sin(angle);
+  const double back = -s.com_from_proximal_m, front = s.length_m - s.com_from_proximal_m;
+  return {x + back * c, y + back * sn, x + front * c, y + front * sn};
+}
+
+std::vector<int> load_joints(const BodyModel& model) {
+  std::vector<int> joints;
+  for (const char* name : {"hip", "knee", "ankle"}) {
+    const int j = model.joint_index(name);
+    if (j >= 0) joints.push_back(j);
+  }
+  return joints;
+}
+
+bool all_finite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+}  // namespace
+
+LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
+                                const Controls& controls, LandingTrace* trace) {
+  LandingOutcome out;
+  BodyState state = takeoff_state(body);
+  BodyIntegrator integrator(body, controls, true);
+  const std::size_t n_seg = body.segments.size();
+  const auto loaded = load_joints(body);
+  std::vector<double> external(body.dof(), 0.0);
+  std::vector<double> q_start(body.dof()), v_start(body.dof());
+  std::optional<SandPit> pit;
+  out.distance_m = std::numeric_limits<double>::infinity();
+
+  const double dt_body = body.body_dt_s;
+  const auto n_sub = static_cast<std::size_t>(std::max(1.0, std::ceil(dt_body / sand.dt_s)));
+  const double dt_sand = dt_body / static_cast<double>(n_sub);
+  const auto total_steps = static_cast<std::uint64_t>(std::llround(body.duration_s / dt_body));
+  const auto trace_every = std::max<std::uint64_t>(
+      1, static_cast<std::uint64_t>(std::llround(body.trace_interval_s / dt_body)));
+  double next_frame_s = 0;
+  double max_disk_radius = 0;
+  for (const double r : sand.block.particles.radius) max_disk_radius = std::max(max_disk_radius, r);
+
+  // The sand's push on the body during one coupled step, and the contact bookkeeping.
+  double tau = 0;  // time since the body step's start, for the capsules' rigid motion
+  double t0 = 0;
+  std::size_t evaluations = 0;
+  const auto push = [&](dem::Particles& p) {
+    ++evaluations;
+    for (std::size_t s = 0; s < n_seg; ++s) {
+      const Segment& seg = body.segments[s];
+      const double* qs = &q_start[3 * s];
+      const double* vs = &v_start[3 * s];
+      const Capsule cap = capsule_at(seg, qs, vs, tau);
+      const double reach = seg.capsule_radius_m + max_disk_radius;
+      const double com_x = qs[0] + vs[0] * tau, com_y = qs[1] + vs[1] * tau;
+      const double omega = vs[2];
+      pit->world().for_each_near(
+          std::min(cap.ax, cap.bx) - reach, std::min(cap.ay, cap.by) - reach,
+          std::max(cap.ax, cap.bx) + reach, std::max(cap.ay, cap.by) + reach, [&](std::uint32_t i) {
+            const dem::CapsuleDiskContact c = dem::capsule_disk_contact(
+                cap.ax, cap.ay, cap.bx, cap.by, seg.capsule_radius_m, p.x[i], p.y[i], p.radius[i]);
+            if (!c.touching) return;
+            ++out.contacts;
+            const double nx = c.normal_x, ny = c.normal_y;
+            // The contact point on the capsule's surface, and both bodies' velocities there.
+            const double px = c.point_x + nx * seg.capsule_radius_m;
+            const double py = c.point_y + ny * seg.capsule_radius_m;
+            const double body_vx = vs[0] - omega * (py - com_y);
+            const double body_vy = vs[1] + omega * (px - com_x);
+            const double disk_vx = p.vx[i] + p.omega[i] * p.radius[i] * ny;
+            const double disk_vy = p.vy[i] - p.omega[i] * p.radius[i] * nx;
+            const double rel_x = disk_vx - body_vx, rel_y = disk_vy - body_vy;
+            const double approach = -(rel_x * nx + rel_y * ny);
+            const double critical = 2.0 * std::sqrt(p.mass[i] * sand.body.stiffness_N_per_m);
+            const double f_n = std::max(
+                0.0, sand.body.stiffness_N_per_m * c.overlap_m + sand.body.damping_ratio * critical * approach);
+            // Regularised Coulomb friction: viscous below the slip that reaches the cap.
+            const double tx = -ny, ty = nx;
+            const double slip = rel_x * tx + rel_y * ty;
+            const double f_t = -std::copysign(std::min(sand.body.friction * f_n, critical * std::abs(slip)), slip);
+            const double fx = f_n * nx + f_t * tx, fy = f_n * ny + f_t * ty;
+            p.fx[i] += fx;
+            p.fy[i] += fy;
+            p.torque[i] -= p.radius[i] * f_t;
+            const double scale = sand.body.width_scale;
+            external[3 * s] -= scale * fx;
+            external[3 * s + 1] -= scale * fy;
+            external[3 * s + 2] -= scale * ((px - com_x) * fy - (py - com_y) * fx);
+            if (!out.touched_sand) {  // evaluations come in time order: the first is the earliest
+              out.first_contact_time_s = t0 + tau;
+              out.first_contact_x_m = px;
+              out.touched_sand = true;
+            }
+            out.distance_m = std::min(out.distance_m, px);
+          });
+    }
+  };
+
+  for (std::uint64_t step = 0; step < total_steps; ++step) {
+    t0 = state.t_s;
+    std::copy(state.q.begin(), state.q.end(), q_start.begin());
+    std::copy(state.v.begin(), state.v.end(), v_start.begin());
+
+    // Lay the sand once a body point nears the surface over the pit.
+    if (!pit) {
+      double low_y = std::numeric_limits<double>::infinity(), low_x = 0;
+      for (std::size_t s = 0; s < n_seg; ++s) {
+        const Capsule cap = capsule_at(body.segments[s], &q_start[3 * s], &v_start[3 * s], 0);
+        for (const auto& [x, y] : {std::pair{cap.ax, cap.ay}, std::pair{cap.bx, cap.by}}) {
+          const double bottom = y - body.segments[s].capsule_radius_m;
+          if (x > sand.pit_start_m - sand.coupling_margin_m && bottom < low_y) {
+            low_y = bottom;
+            low_x = x;
+          }
+        }
+      }
+      if (low_y < sand.coupling_margin_m && t0 > 0) {
+        pit.emplace(sand, low_x - 0.25 * sand.block_length_m());
+        out.coupled_from_s = t0;
+        out.particles = pit->world().particles().size();
+      }
+    }
+
+    std::fill(external.begin(), external.end(), 0.0);
+    if (pit) {
+      evaluations = 0;
+      for (std::size_t k = 0; k < n_sub; ++k) {
+        tau = static_cast<double>(k + 1) * dt_sand;
+        pit->world().step(dt_sand, push);
+      }
+      out.sand_steps += n_sub;
+      out.particle_steps += n_sub * pit->world().particles().size();
+      for (double& f : external) f /= static_cast<double>(std::max<std::size_t>(1, evaluations));
+      integrator.set_external(&external);
+    }
+    if (!integrator.step(state, dt_body)) {
+      out.error = "the constraint system became singular at t = " + std::to_string(t0) + " s";
+      break;
+    }
+    integrator.set_external(nullptr);
+    ++out.steps;
+    if (trace && step % trace_every == 0) {
+      FlightTrace& tr = trace->body;
+      tr.time_s.push_back(t0);
+      tr.q.push_back(q_start);
+      tr.joint_angle_rad.push_back(state.joint_angle_rad);
+      tr.com_m.push_back(centre_of_mass(body, q_start));
+      tr.activation.push_back(state.muscle_activation);
+      tr.muscle_force_N.push_back(state.muscle_force_N);
+      tr.reaction_N.push_back(state.reaction_N);
+      std::vector<double> axial(body.joints.size());
+      for (std::size_t j = 0; j < body.joints.size(); ++j) axial[j] = axial_joint_force(body, q_start, state.reaction_N, j);
+      tr.axial_N.push_back(std::move(axial));
+    }
+    if (trace && pit && t0 >= next_frame_s) {
+      trace->frames.push_back(pit->snapshot(t0));
+      next_frame_s = t0 + trace->frame_interval_s;
+    }
+    if (out.touched_sand) {
+      for (const int j : loaded) {
+        out.peak_joint_load_N = std::max(out.peak_joint_load_N, axial_joint_force(body, q_start, state.reaction_N, j));
+      }
+    }
+    if (!all_finite(state.q) || !all_finite(state.v)) {
+      out.error = "the body state is not finite at t = " + std::to_string(state.t_s) + " s";
+      break;
+    }
+    const double separation = integrator.max_separation(state);
+    out.max_joint_separation_m = std::max(out.max_joint_separation_m, separation);
+    if (separation > body.max_joint_separation_m) {
+      out.error = "joint constraint drift of " + std::to_string(separation) + " m at t = " +
+                  std::to_string(state.t_s) + " s exceeds simulation.max_joint_separation_m = " +
+                  std::to_string(body.max_joint_separation_m) + " m";
+      break;
+    }
+    if (!pit) {
+      // Over the runway, short of the pit: the jump is void, not a landing.
+      bool short_landing = false;
+      for (std::size_t s = 0; s < n_seg && !short_landing; ++s) {
+        const Capsule cap = capsule_at(body.segments[s], &state.q[3 * s], &state.v[3 * s], 0);
+        short_landing = std::min(cap.ay, cap.by) < 0 && state.t_s > 0.1;
+      }
+      if (short_landing) {
+        out.error = "the body came down short of the pit (sand.pit_start_m = " +
+                    std::to_string(sand.pit_start_m) + " m)";
+        break;
+      }
+      continue;
+    }
+    double front = -std::numeric_limits<double>::infinity();
+    for (std::size_t s = 0; s < n_seg; ++s) {
+      const Capsule cap = capsule_at(body.segments[s], &state.q[3 * s], &state.v[3 * s], 0);
+      front = std::max({front, cap.ax, cap.bx});
+    }
+    pit->follow(front, state.t_s);
+    if (std::string why = pit->escaped(); !why.empty()) {
+      out.error = why + " at t = " + std::to_string(state.t_s) + " s";
+      break;
+    }
+  }
+  if (pit) {
+    out.columns_moved = pit->columns_moved();
+    out.contacts += pit->world().contact_evaluations();
+    if (trace) {
+      trace->marks = pit->marks();
+      trace->frames.push_back(pit->snapshot(state.t_s));
+    }
+  }
+  if (out.error.empty() && !out.touched_sand) {
+    out.error = "the body never touched the sand within simulation.duration_s";
+  }
+  out.ok = out.error.empty();
+  if (!out.touched_sand) out.distance_m = 0;
+  out.effort = state.effort_integral / body.duration_s;
+  return out;
+}
+
+}  // namespace longjump::sim

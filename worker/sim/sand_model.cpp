@@ -1,0 +1,110 @@
+#include "worker/sim/sand_model.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace longjump::sim {
+namespace {
+
+[[noreturn]] void fail(const std::string& field, double value, const std::string& allowed) {
+  std::ostringstream text;
+  text.precision(17);
+  text << field << " = " << value << " is not allowed (allowed: " << allowed << ")";
+  throw ConfigError(text.str());
+}
+
+void positive(const std::string& field, double v) {
+  if (!(v > 0) || !std::isfinite(v)) fail(field, v, "a finite number > 0");
+}
+
+}  // namespace
+
+SandModel build_sand_model(const RunConfig& effective, bool settle) {
+  const v1::SandConfig& c = effective.sand();
+  SandModel m;
+  m.mode = c.mode();
+  positive("sand.min_radius_m", c.min_radius_m());
+  if (!(c.max_radius_m() >= c.min_radius_m())) fail("sand.max_radius_m", c.max_radius_m(), "at least sand.min_radius_m");
+  positive("sand.particle_density_kg_m3", c.particle_density_kg_m3());
+  positive("sand.out_of_plane_depth_m", c.out_of_plane_depth_m());
+  positive("sand.steps_per_contact", c.steps_per_contact());
+  positive("sand.pit_depth_m", c.pit_depth_m());
+  positive("sand.pit_length_m", c.pit_length_m());
+  positive("sand.window_length_m", c.window_length_m());
+  positive("sand.body_stiffness_N_per_m", c.body_stiffness_n_per_m());
+  positive("sand.body_width_m", c.body_width_m());
+  positive("sand.coupling_margin_m", c.coupling_margin_m());
+  positive("sand.escape_distance_m", c.escape_distance_m());
+  if (!(c.window_lead_m() >= 0 && c.window_lead_m() < c.window_length_m())) {
+    fail("sand.window_lead_m", c.window_lead_m(), "0 or more and less than sand.window_length_m");
+  }
+  if (!(c.body_restitution() > 0 && c.body_restitution() <= 1)) fail("sand.body_restitution", c.body_restitution(), "more than 0 and at most 1");
+  if (!(c.body_friction() >= 0)) fail("sand.body_friction", c.body_friction(), "0 or more");
+  if (!std::isfinite(c.pit_start_m())) fail("sand.pit_start_m", c.pit_start_m(), "a finite number");
+
+  m.contact.k_n_N_per_m = c.normal_stiffness_n_per_m();
+  m.contact.k_t_over_k_n = c.tangential_stiffness_ratio();
+  m.contact.restitution = c.restitution();
+  m.contact.friction = c.friction();
+  m.contact.rolling_friction = c.rolling_friction();
+  try {
+    dem::validate_contact_params(m.contact);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(e.what());
+  }
+  dem::ContactParams body_law;
+  body_law.k_n_N_per_m = c.body_stiffness_n_per_m();
+  body_law.restitution = c.body_restitution();
+  m.body.stiffness_N_per_m = c.body_stiffness_n_per_m();
+  m.body.damping_ratio = body_law.damping_ratio();
+  m.body.friction = c.body_friction();
+  m.body.width_scale = c.body_width_m() / c.out_of_plane_depth_m();
+
+  dem::BedSpec spec;
+  spec.length_m = c.window_length_m();
+  spec.depth_m = c.pit_depth_m();
+  spec.min_radius_m = c.min_radius_m();
+  spec.max_radius_m = c.max_radius_m();
+  spec.particle_density_kg_m3 = c.particle_density_kg_m3();
+  spec.out_of_plane_depth_m = c.out_of_plane_depth_m();
+  spec.contact = m.contact;
+  spec.gravity_mps2 = effective.body().gravity_mps2();
+  spec.settle_time_limit_s = c.settle_time_limit_s();
+  spec.settle_speed_mps = c.settle_speed_mps();
+  spec.seed = c.bed_seed();
+  spec.pour_friction = c.pour_friction();
+  m.gravity_mps2 = spec.gravity_mps2;
+  // The step resolves the stiffest contact of the lightest disk: disk-disk (reduced mass m/2)
+  // or disk-body (the body is far heavier: reduced mass m).
+  const double light = dem::disk_mass_kg(spec, spec.min_radius_m);
+  const double t_disks = m.contact.contact_duration_s(light / 2);
+  const double t_body = body_law.contact_duration_s(light);
+  m.dt_s = std::min(t_disks, t_body) / c.steps_per_contact();
+  spec.dt_s = m.dt_s;
+  if (!(spec.length_m > 4 * spec.max_radius_m && spec.depth_m > 4 * spec.max_radius_m)) {
+    fail("sand.window_length_m", spec.length_m, "more than 4 disk radii, like sand.pit_depth_m");
+  }
+  if (!settle) return m;
+  try {
+    m.block = dem::settle_bed(spec);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("sand: ") + e.what());
+  }
+  m.columns = std::max<std::size_t>(
+      1, static_cast<std::size_t>(spec.length_m / (10 * spec.max_radius_m)));
+  m.column_width_m = spec.length_m / static_cast<double>(m.columns);
+  m.column_of.resize(m.block.particles.size());
+  for (std::size_t i = 0; i < m.block.particles.size(); ++i) {
+    const double x = std::clamp(m.block.particles.x[i], 0.0, spec.length_m * (1 - 1e-12));
+    m.column_of[i] = static_cast<std::uint32_t>(
+        std::min(m.columns - 1, static_cast<std::size_t>(x / m.column_width_m)));
+  }
+  m.pit_start_m = c.pit_start_m();
+  m.pit_length_m = std::ceil(c.pit_length_m() / spec.length_m) * spec.length_m;
+  m.window_lead_m = c.window_lead_m();
+  m.coupling_margin_m = c.coupling_margin_m();
+  m.escape_distance_m = c.escape_distance_m();
+  return m;
+}
+
+}  // namespace longjump::sim

@@ -1,0 +1,52 @@
+// The immutable sand of a config (the sand half of the Model): the contact laws, and one settled
+// block of bed, one floating window long, that tiles the whole pit. Built once per config by the
+// worker (settling is the expensive part and never runs per evaluation).
+//
+// Tiling: the pit from pit_start_m is the block repeated along x. The block is cut into `columns`
+// equal columns; global column k of the pit holds block column k mod columns. A floating window
+// of `columns` consecutive columns therefore holds every block particle exactly once, which is
+// what keeps its particle count constant as it moves (DESIGN.md §1, paper section III-B).
+//
+// Must never: hold per-evaluation state, or do I/O.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "common/config.hpp"
+#include "worker/sim/dem/settled_bed.hpp"
+
+namespace longjump::sim {
+
+struct BodySandContact {
+  double stiffness_N_per_m = 1e6;
+  double damping_ratio = 0.5;   // zeta from body_restitution
+  double friction = 0.6;
+  double width_scale = 15;      // body width / out-of-plane depth: slab forces to body forces
+};
+
+struct SandModel {
+  v1::SandMode mode = v1::NONE;
+  dem::ContactParams contact;
+  BodySandContact body;
+  dem::SettledBed block;                  // x in [0, block length], y in [-depth, 0]
+  std::size_t columns = 1;
+  double column_width_m = 0;
+  std::vector<std::uint32_t> column_of;   // block particle -> its block column
+  double pit_start_m = 0;
+  double pit_length_m = 0;                // whole blocks (rounded up)
+  double window_lead_m = 0;
+  double coupling_margin_m = 0;
+  double escape_distance_m = 0;
+  double dt_s = 0;                        // the sand's step (also the coupled body's substep)
+  double gravity_mps2 = 9.81;
+
+  double block_length_m() const { return block.length_m; }
+  double depth_m() const { return block.depth_m; }
+};
+
+/// Builds the sand of an effective longjump config with sand.mode FLOATING or FULL, settling the
+/// bed unless `settle` is false (validation only). Throws ConfigError naming the field.
+SandModel build_sand_model(const RunConfig& effective, bool settle = true);
+
+}  // namespace longjump::sim

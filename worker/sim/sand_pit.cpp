@@ -1,0 +1,141 @@
+#include "worker/sim/sand_pit.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace longjump::sim {
+namespace {
+
+dem::Particles initial_particles(const SandModel& m, long first_column,
+                                 std::vector<std::vector<std::uint32_t>>& members) {
+  const dem::Particles& block = m.block.particles;
+  const auto columns = static_cast<long>(m.columns);
+  dem::Particles p;
+  members.assign(m.columns, {});
+  if (m.mode == v1::FULL) {
+    const auto tiles = static_cast<long>(std::llround(m.pit_length_m / m.block_length_m()));
+    for (long t = 0; t < tiles; ++t) {
+      for (std::size_t i = 0; i < block.size(); ++i) {
+        p.add(m.pit_start_m + static_cast<double>(t) * m.block_length_m() + block.x[i], block.y[i],
+              block.radius[i], block.mass[i]);
+      }
+    }
+    return p;
+  }
+  // Global column k holds block column k mod columns, tile floor(k / columns).
+  for (std::size_t i = 0; i < block.size(); ++i) {
+    const long b = m.column_of[i];
+    const long k = first_column + (((b - first_column) % columns) + columns) % columns;
+    const long tile = (k - b) / columns;
+    members[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(p.size()));
+    p.add(m.pit_start_m + static_cast<double>(tile) * m.block_length_m() + block.x[i], block.y[i],
+          block.radius[i], block.mass[i]);
+  }
+  return p;
+}
+
+long rear_column_for(const SandModel& m, double rear_x_m) {
+  return static_cast<long>(std::floor((rear_x_m - m.pit_start_m) / m.column_width_m));
+}
+
+}  // namespace
+
+SandPit::SandPit(const SandModel& model, double rear_x_m)
+    : model_(model),
+      first_column_(rear_column_for(model, rear_x_m)),
+      world_(model.contact, model.gravity_mps2, {}, initial_particles(model, first_column_, members_)) {
+  set_walls();
+}
+
+double SandPit::rear_x_m() const {
+  if (model_.mode == v1::FULL) return model_.pit_start_m;
+  return model_.pit_start_m + static_cast<double>(first_column_) * model_.column_width_m;
+}
+
+double SandPit::front_x_m() const {
+  if (model_.mode == v1::FULL) return model_.pit_start_m + model_.pit_length_m;
+  return rear_x_m() + model_.block_length_m();
+}
+
+void SandPit::set_walls() {
+  double rear = rear_x_m(), front = front_x_m();
+  if (model_.mode == v1::FLOATING) {
+    // The window's end walls touch its outermost disks rather than cut the column boundary:
+    // disks straddling that boundary would otherwise start deep inside a wall and explode.
+    const dem::Particles& p = world_.particles();
+    const auto columns = static_cast<long>(model_.columns);
+    const auto rear_b = static_cast<std::size_t>(((first_column_ % columns) + columns) % columns);
+    const auto front_b = static_cast<std::size_t>((((first_column_ + columns - 1) % columns) + columns) % columns);
+    rear = std::numeric_limits<double>::infinity();
+    front = -rear;
+    for (const std::uint32_t i : members_[rear_b]) rear = std::min(rear, p.x[i] - p.radius[i]);
+    for (const std::uint32_t i : members_[front_b]) front = std::max(front, p.x[i] + p.radius[i]);
+  }
+  world_.walls() = {{0, -model_.depth_m(), 0, 1}, {rear, 0, 1, 0}, {front, 0, -1, 0}};
+}
+
+std::size_t SandPit::follow(double body_front_x_m, double t_s) {
+  if (model_.mode != v1::FLOATING) return 0;
+  std::size_t moved = 0;
+  const dem::Particles& block = model_.block.particles;
+  const auto columns = static_cast<long>(model_.columns);
+  while (front_x_m() < body_front_x_m + model_.window_lead_m) {
+    const long b = ((first_column_ % columns) + columns) % columns;
+    const std::vector<std::uint32_t>& ids = members_[static_cast<std::size_t>(b)];
+    // The imprint this column carries leaves with it: record it first.
+    SandSnapshot mark;
+    mark.t_s = t_s;
+    const dem::Particles& p = world_.particles();
+    for (const std::uint32_t i : ids) {
+      mark.x.push_back(p.x[i]);
+      mark.y.push_back(p.y[i]);
+      mark.radius.push_back(p.radius[i]);
+      mark.vx.push_back(p.vx[i]);
+      mark.vy.push_back(p.vy[i]);
+    }
+    marks_.push_back(std::move(mark));
+    // Settled again, one window length ahead: global column first + columns.
+    const long k = first_column_ + columns;
+    const long tile = (k - b) / columns;
+    std::vector<double> x, y;
+    for (std::size_t i = 0; i < block.size(); ++i) {
+      if (static_cast<long>(model_.column_of[i]) != b) continue;
+      x.push_back(model_.pit_start_m + static_cast<double>(tile) * model_.block_length_m() + block.x[i]);
+      y.push_back(block.y[i]);
+    }
+    world_.place(ids, x, y);
+    ++first_column_;
+    set_walls();
+    ++moved;
+    ++moved_;
+  }
+  return moved;
+}
+
+std::string SandPit::escaped() const {
+  const dem::Particles& p = world_.particles();
+  const double e = model_.escape_distance_m;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p.x[i] > rear_x_m() - e && p.x[i] < front_x_m() + e && p.y[i] > -model_.depth_m() - e &&
+          p.y[i] < e)) {
+      return "a sand disk escaped the pit to (" + std::to_string(p.x[i]) + ", " +
+             std::to_string(p.y[i]) + ") m, beyond sand.escape_distance_m = " + std::to_string(e) +
+             " m";
+    }
+  }
+  return {};
+}
+
+SandSnapshot SandPit::snapshot(double t_s) const {
+  SandSnapshot s;
+  s.t_s = t_s;
+  const dem::Particles& p = world_.particles();
+  s.x = p.x;
+  s.y = p.y;
+  s.radius = p.radius;
+  s.vx = p.vx;
+  s.vy = p.vy;
+  return s;
+}
+
+}  // namespace longjump::sim

@@ -1,0 +1,60 @@
+// The sand of one evaluation (the sand half of the State): the DEM world holding either the
+// whole pit (FULL) or the floating window (FLOATING), and the window's bookkeeping.
+//
+// The floating window covers `columns` consecutive global columns [first, first + columns). When
+// the athlete's front gets within window_lead of the window's front, the rearmost column is
+// recorded (its particles' state goes to `marks`, the imprint left behind) and its particles are
+// put back, settled as in the block, one window length further on: the particle count never
+// changes, and the sand that enters at the front is settled sand, not loose.
+//
+// Must never: do I/O, or change the particle count.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "worker/sim/dem/dem_world.hpp"
+#include "worker/sim/sand_model.hpp"
+
+namespace longjump::sim {
+
+struct SandSnapshot {
+  double t_s = 0;
+  std::vector<double> x, y, radius, vx, vy;
+};
+
+class SandPit {
+ public:
+  /// FULL: the whole pit. FLOATING: a window whose rear is the column containing `rear_x_m`.
+  SandPit(const SandModel& model, double rear_x_m);
+
+  dem::DemWorld& world() { return world_; }
+  const dem::DemWorld& world() const { return world_; }
+  double rear_x_m() const;
+  double front_x_m() const;
+
+  /// FLOATING: moves rear columns to the front while front_x_m() < body_front_x_m + lead.
+  /// Returns how many columns moved.
+  std::size_t follow(double body_front_x_m, double t_s);
+
+  /// Empty if every disk is inside the pit's bounds (widened by escape_distance_m); otherwise
+  /// why not.
+  std::string escaped() const;
+
+  SandSnapshot snapshot(double t_s) const;
+  const std::vector<SandSnapshot>& marks() const { return marks_; }
+  std::size_t columns_moved() const { return moved_; }
+
+ private:
+  void set_walls();
+
+  // Declared before world_, whose construction fills them.
+  const SandModel& model_;
+  long first_column_ = 0;                          // FLOATING: global index of the rear column
+  std::vector<std::vector<std::uint32_t>> members_;  // block column -> world particle indices
+  dem::DemWorld world_;
+  std::vector<SandSnapshot> marks_;
+  std::size_t moved_ = 0;
+};
+
+}  // namespace longjump::sim
