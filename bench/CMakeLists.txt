@@ -5,3 +5,7 @@ longjump_target_warnings(bench_body)
 add_executable(bench_dem bench_dem.cpp)
 target_link_libraries(bench_dem PRIVATE longjump_sim benchmark::benchmark benchmark::benchmark_main)
 longjump_target_warnings(bench_dem)
+
+add_executable(bench_landing bench_landing.cpp)
+target_link_libraries(bench_landing PRIVATE longjump_sim benchmark::benchmark)
+longjump_target_warnings(bench_landing)

@@ -30,7 +30,7 @@ void BM_DemStepSettledBed(benchmark::State& bench) {
   for (auto _ : bench) world.step(dt);
   bench.SetItemsProcessed(bench.iterations() * static_cast<long>(bed.particles.size()));
   bench.counters["particles"] = static_cast<double>(bed.particles.size());
-  bench.counters["contacts"] = static_cast<double>(world.contacts().size());
+  bench.counters["contacts"] = static_cast<double>(world.active_contacts());
 }
 BENCHMARK(BM_DemStepSettledBed);
 

@@ -142,6 +142,8 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!sim->has_control_spacing_s()) sim->set_control_spacing_s(0.2);
   if (!sim->has_trace_interval_s()) sim->set_trace_interval_s(0.005);
   if (!sim->has_sand_frame_interval_s()) sim->set_sand_frame_interval_s(0.02);
+  if (!sim->has_joint_load_filter_s()) sim->set_joint_load_filter_s(0.03);
+  check_range("simulation.joint_load_filter_s", sim->joint_load_filter_s(), 0.0, 0.1);
   check_range("simulation.duration_s", sim->duration_s(), 1e-3, 60.0);
   check_range("simulation.control_spacing_s", sim->control_spacing_s(), 1e-3, sim->duration_s());
 
@@ -160,10 +162,10 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!sand->has_pour_friction()) sand->set_pour_friction(0.1);
   if (!sand->has_steps_per_contact()) sand->set_steps_per_contact(20);
   if (!sand->has_pit_depth_m()) sand->set_pit_depth_m(0.3);
-  if (!sand->has_pit_start_m()) sand->set_pit_start_m(3.0);
-  if (!sand->has_pit_length_m()) sand->set_pit_length_m(6.0);
-  if (!sand->has_window_length_m()) sand->set_window_length_m(1.5);
-  if (!sand->has_window_lead_m()) sand->set_window_lead_m(0.3);
+  if (!sand->has_pit_start_m()) sand->set_pit_start_m(2.5);
+  if (!sand->has_pit_length_m()) sand->set_pit_length_m(9.0);
+  if (!sand->has_window_length_m()) sand->set_window_length_m(2.5);
+  if (!sand->has_window_lead_m()) sand->set_window_lead_m(0.8);
   if (!sand->has_bed_seed()) sand->set_bed_seed(1);
   if (!sand->has_settle_time_limit_s()) sand->set_settle_time_limit_s(2.0);
   if (!sand->has_settle_speed_mps()) sand->set_settle_speed_mps(0.005);

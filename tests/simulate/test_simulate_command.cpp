@@ -93,6 +93,21 @@ TEST_F(Simulate, GenomeFileGivesTheSameAsItsConstant) {
   EXPECT_NEAR(g["objectives"]["effort"].get<double>(), 19.0, 1e-9);
 }
 
+TEST_F(Simulate, TheLandingInTheSandIsTheSameInAnotherProcess) {
+  // Two worker processes, the whole coupled evaluation each: bit-identical objectives.
+  ASSERT_EQ(run("--preset paper-case2 --zero --out " + (dir_ / "a").string()), 0) << err_;
+  ASSERT_EQ(run("--preset paper-case2 --zero --out " + (dir_ / "b").string()), 0) << err_;
+  const auto a = nlohmann::json::parse(read(dir_ / "a" / "objectives.json"));
+  const auto b = nlohmann::json::parse(read(dir_ / "b" / "objectives.json"));
+  EXPECT_EQ(a["status"], "OK");
+  EXPECT_EQ(a["objectives"], b["objectives"]);
+  EXPECT_EQ(a["counters"]["contacts"], b["counters"]["contacts"]);
+  EXPECT_GT(a["counters"]["particle_steps"].get<double>(), 0.0);
+  EXPECT_TRUE(fs::exists(dir_ / "a" / "sand" / "frame_00000.csv"));
+  // The landing mark is the nearest break: no later than the first contact.
+  EXPECT_LE(a["landing_mark_x_m"].get<double>(), a["first_contact"]["x_m"].get<double>());
+}
+
 TEST_F(Simulate, DivergenceIsReportedAsFailedNotACrash) {
   std::ofstream(dir_ / "drift.textproto")
       << "simulation { body_dt_s: 0.01 max_joint_separation_m: 1e-12 }\n";
@@ -110,7 +125,7 @@ TEST_F(Simulate, BadInputIsRefusedBeforeAnythingIsWritten) {
   EXPECT_NE(err_.find("exactly one of"), std::string::npos) << err_;
   EXPECT_EQ(run("--sand none --constant 1.5 --out " + out.string()), 2);
   EXPECT_NE(err_.find("--constant"), std::string::npos) << err_;
-  EXPECT_EQ(run("--zero --out " + out.string()), 2);  // the floating sand pit is not built yet
+  EXPECT_EQ(run("--sand wet --zero --out " + out.string()), 2);
   EXPECT_NE(err_.find("sand.mode"), std::string::npos) << err_;
   std::ofstream(dir_ / "short.hex") << "abcd\n";
   EXPECT_EQ(run("--sand none --genome " + (dir_ / "short.hex").string() + " --out " + out.string()), 2);

@@ -100,7 +100,7 @@ TEST(Dem, EnergyIsConservedWithoutDampingAndFriction) {
   double worst = 0;
   while (collisions < 1000) {
     world.step(dt);
-    const std::size_t now = world.contacts().size();
+    const std::size_t now = world.active_contacts();
     if (now > previous) collisions += now - previous;
     previous = now;
     const double e = world.kinetic_energy_J() + world.elastic_energy_J();

@@ -195,6 +195,7 @@ BodyModel build_body_model(const RunConfig& effective) {
   m.control_spacing_s = sim.control_spacing_s();
   require_positive("simulation.control_spacing_s", m.control_spacing_s);
   m.trace_interval_s = sim.trace_interval_s();
+  m.joint_load_filter_s = sim.joint_load_filter_s();
   require_positive("simulation.trace_interval_s", m.trace_interval_s);
   const double intervals = m.duration_s / m.control_spacing_s;
   if (std::abs(intervals - std::round(intervals)) > 1e-9) {

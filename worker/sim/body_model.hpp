@@ -10,6 +10,7 @@
 // throws ConfigError naming the field.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
@@ -79,6 +80,11 @@ struct BodyModel {
   double max_joint_separation_m = 1e-3;
   double control_spacing_s = 0.2;
   double trace_interval_s = 0.005;
+  double joint_load_filter_s = 0.01;
+  /// Body steps in the J3 filter window (at least 1).
+  std::size_t joint_load_filter_steps() const {
+    return std::max<std::size_t>(1, static_cast<std::size_t>(joint_load_filter_s / body_dt_s + 0.5));
+  }
 
   std::size_t dof() const { return 3 * segments.size(); }
   std::size_t control_points_per_muscle() const {

@@ -1,5 +1,7 @@
 #include "worker/sim/flight.hpp"
 
+#include "worker/sim/moving_peak.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -248,6 +250,7 @@ FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
   const auto trace_every = std::max<std::uint64_t>(
       1, static_cast<std::uint64_t>(std::llround(model.trace_interval_s / model.body_dt_s)));
   std::vector<double> q_start(state.q.size());
+  std::vector<MovingPeak> load_peaks(loaded.size(), MovingPeak(model.joint_load_filter_steps()));
   out.distance_m = std::numeric_limits<double>::infinity();
 
   for (std::uint64_t step = 0; step < total_steps; ++step) {
@@ -261,9 +264,9 @@ FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
     // The derived fields (reactions, forces) describe the step's start: pair them with q_start.
     if (options.trace && step % trace_every == 0) record_trace(t0, q_start, state);
     if (out.touched_down) {
-      for (const int j : loaded) {
-        out.peak_joint_load_N =
-            std::max(out.peak_joint_load_N, axial_joint_force(model, q_start, state.reaction_N, j));
+      for (std::size_t k = 0; k < loaded.size(); ++k) {
+        load_peaks[k].add(axial_joint_force(model, q_start, state.reaction_N, static_cast<std::size_t>(loaded[k])));
+        out.peak_joint_load_N = std::max(out.peak_joint_load_N, load_peaks[k].peak());
       }
     }
     if (!all_finite(state.q) || !all_finite(state.v)) {

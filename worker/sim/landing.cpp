@@ -1,11 +1,13 @@
 #include "worker/sim/landing.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
 
 #include "worker/sim/dem/capsule_contact.hpp"
+#include "worker/sim/moving_peak.hpp"
 
 namespace longjump::sim {
 namespace {
@@ -39,7 +41,8 @@ bool all_finite(const std::vector<double>& v) {
 }  // namespace
 
 LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
-                                const Controls& controls, LandingTrace* trace) {
+                                const Controls& controls, LandingTrace* trace, bool profile) {
+  using Clock = std::chrono::steady_clock;
   LandingOutcome out;
   BodyState state = takeoff_state(body);
   BodyIntegrator integrator(body, controls, true);
@@ -48,6 +51,7 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
   std::vector<double> external(body.dof(), 0.0);
   std::vector<double> q_start(body.dof()), v_start(body.dof());
   std::optional<SandPit> pit;
+  std::vector<MovingPeak> load_peaks(loaded.size(), MovingPeak(body.joint_load_filter_steps()));
   out.distance_m = std::numeric_limits<double>::infinity();
 
   const double dt_body = body.body_dt_s;
@@ -136,6 +140,7 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
       }
       if (low_y < sand.coupling_margin_m && t0 > 0) {
         pit.emplace(sand, low_x - 0.25 * sand.block_length_m());
+        if (profile) pit->world().enable_profiling();
         out.coupled_from_s = t0;
         out.particles = pit->world().particles().size();
       }
@@ -153,7 +158,10 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
       for (double& f : external) f /= static_cast<double>(std::max<std::size_t>(1, evaluations));
       integrator.set_external(&external);
     }
-    if (!integrator.step(state, dt_body)) {
+    const auto body_started = profile ? Clock::now() : Clock::time_point{};
+    const bool stepped = integrator.step(state, dt_body);
+    if (profile) out.body_s += std::chrono::duration<double>(Clock::now() - body_started).count();
+    if (!stepped) {
       out.error = "the constraint system became singular at t = " + std::to_string(t0) + " s";
       break;
     }
@@ -177,8 +185,9 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
       next_frame_s = t0 + trace->frame_interval_s;
     }
     if (out.touched_sand) {
-      for (const int j : loaded) {
-        out.peak_joint_load_N = std::max(out.peak_joint_load_N, axial_joint_force(body, q_start, state.reaction_N, j));
+      for (std::size_t k = 0; k < loaded.size(); ++k) {
+        load_peaks[k].add(axial_joint_force(body, q_start, state.reaction_N, static_cast<std::size_t>(loaded[k])));
+        out.peak_joint_load_N = std::max(out.peak_joint_load_N, load_peaks[k].peak());
       }
     }
     if (!all_finite(state.q) || !all_finite(state.v)) {
@@ -221,6 +230,7 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
   if (pit) {
     out.columns_moved = pit->columns_moved();
     out.contacts += pit->world().contact_evaluations();
+    out.sand = pit->world().timings();
     if (trace) {
       trace->marks = pit->marks();
       trace->frames.push_back(pit->snapshot(state.t_s));

@@ -48,9 +48,12 @@ struct LandingOutcome {
   std::size_t particles = 0;
   std::size_t columns_moved = 0;
   double max_joint_separation_m = 0;
+  // Wall-time breakdown, filled when `profile` is set (never part of the results).
+  double body_s = 0;
+  dem::DemTimings sand;
 };
 
 LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
-                                const Controls& controls, LandingTrace* trace);
+                                const Controls& controls, LandingTrace* trace, bool profile = false);
 
 }  // namespace longjump::sim

@@ -61,17 +61,17 @@ void SandPit::set_walls() {
   double rear = rear_x_m(), front = front_x_m();
   if (model_.mode == v1::FLOATING) {
     // The window's end walls touch its outermost disks rather than cut the column boundary:
-    // disks straddling that boundary would otherwise start deep inside a wall and explode.
+    // a disk inside a wall at the moment the wall moves (one straddling the boundary, or one
+    // splashed behind the new rear) would be fired out of it.
     const dem::Particles& p = world_.particles();
-    const auto columns = static_cast<long>(model_.columns);
-    const auto rear_b = static_cast<std::size_t>(((first_column_ % columns) + columns) % columns);
-    const auto front_b = static_cast<std::size_t>((((first_column_ + columns - 1) % columns) + columns) % columns);
     rear = std::numeric_limits<double>::infinity();
     front = -rear;
-    for (const std::uint32_t i : members_[rear_b]) rear = std::min(rear, p.x[i] - p.radius[i]);
-    for (const std::uint32_t i : members_[front_b]) front = std::max(front, p.x[i] + p.radius[i]);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      rear = std::min(rear, p.x[i] - p.radius[i]);
+      front = std::max(front, p.x[i] + p.radius[i]);
+    }
   }
-  world_.walls() = {{0, -model_.depth_m(), 0, 1}, {rear, 0, 1, 0}, {front, 0, -1, 0}};
+  world_.set_walls({{0, -model_.depth_m(), 0, 1}, {rear, 0, 1, 0}, {front, 0, -1, 0}});
 }
 
 std::size_t SandPit::follow(double body_front_x_m, double t_s) {
@@ -103,6 +103,18 @@ std::size_t SandPit::follow(double body_front_x_m, double t_s) {
       x.push_back(model_.pit_start_m + static_cast<double>(tile) * model_.block_length_m() + block.x[i]);
       y.push_back(block.y[i]);
     }
+    // Sand the athlete bulldozed forward may already lie where the column's settled place is:
+    // put the column just ahead of everything (a gap it closes as it settles) rather than into it.
+    double occupied_to = -std::numeric_limits<double>::infinity();
+    std::vector<std::uint8_t> leaving(p.size(), 0);
+    for (const std::uint32_t i : ids) leaving[i] = 1;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!leaving[i]) occupied_to = std::max(occupied_to, p.x[i] + p.radius[i]);
+    }
+    double column_from = std::numeric_limits<double>::infinity();
+    for (std::size_t m = 0; m < ids.size(); ++m) column_from = std::min(column_from, x[m] - p.radius[ids[m]]);
+    const double shift = std::max(0.0, occupied_to - column_from);
+    for (double& v : x) v += shift;
     world_.place(ids, x, y);
     ++first_column_;
     set_walls();

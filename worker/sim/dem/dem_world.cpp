@@ -1,6 +1,7 @@
 #include "worker/sim/dem/dem_world.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -90,6 +91,20 @@ DemWorld::DemWorld(const ContactParams& params, double gravity_mps2, std::vector
                    Particles particles)
     : params_(params), gravity_(gravity_mps2), walls_(std::move(walls)), p_(std::move(particles)) {
   validate_contact_params(params_);
+  // A quarter of the smallest radius: a rebuild every few tens of steps at sand speeds, and few
+  // candidates that do not touch.
+  double min_r = std::numeric_limits<double>::infinity();
+  for (const double r : p_.radius) min_r = std::min(min_r, r);
+  skin_ = p_.size() > 0 ? 0.25 * min_r : 0.0;
+}
+
+bool DemWorld::moved_half_a_skin() const {
+  const double limit = 0.25 * skin_ * skin_;  // (skin / 2)^2
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double dx = p_.x[i] - x_ref_[i], dy = p_.y[i] - y_ref_[i];
+    if (dx * dx + dy * dy > limit) return true;
+  }
+  return false;
 }
 
 void DemWorld::find_contacts() {
@@ -106,9 +121,9 @@ void DemWorld::find_contacts() {
     max_y = std::max(max_y, p_.y[i]);
     max_r = std::max(max_r, p_.radius[i]);
   }
-  // Cells of at least one diameter: neighbours are then within the 3 x 3 block. A grid much
-  // larger than the particle count (scattered particles) is coarsened to keep memory bounded.
-  double cell = 2.0 * max_r;
+  // Cells of at least one diameter plus the skin: candidates are then within the 3 x 3 block. A
+  // grid much larger than the particle count (scattered particles) is coarsened to bound memory.
+  double cell = 2.0 * max_r + skin_;
   const double span_x = max_x - min_x, span_y = max_y - min_y;
   while ((span_x / cell + 1) * (span_y / cell + 1) > 4.0 * static_cast<double>(n) + 16) cell *= 2;
   const auto nx = static_cast<std::size_t>(span_x / cell) + 1;
@@ -157,7 +172,7 @@ void DemWorld::find_contacts() {
           const std::uint32_t j = sorted_[k];
           if (j <= i) continue;
           const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
-          const double reach = p_.radius[i] + p_.radius[j];
+          const double reach = p_.radius[i] + p_.radius[j] + skin_;
           if (dx * dx + dy * dy < reach * reach) neighbours_.push_back(j);
         }
       }
@@ -167,10 +182,13 @@ void DemWorld::find_contacts() {
     for (std::size_t w = 0; w < walls_.size(); ++w) {
       const Wall& wall = walls_[w];
       const double dist = (p_.x[i] - wall.point_x) * wall.normal_x + (p_.y[i] - wall.point_y) * wall.normal_y;
-      if (dist < p_.radius[i]) add_contact(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n + w));
+      if (dist < p_.radius[i] + skin_) add_contact(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n + w));
     }
   }
   forget_.clear();
+  x_ref_ = p_.x;
+  y_ref_ = p_.y;
+  rebuild_ = false;
 }
 
 void DemWorld::place(const std::vector<std::uint32_t>& indices, const std::vector<double>& x,
@@ -184,16 +202,21 @@ void DemWorld::place(const std::vector<std::uint32_t>& indices, const std::vecto
     forget_[i] = 1;
   }
   forces_valid_ = false;
+  rebuild_ = true;
 }
 
 void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& external) {
+  using Clock = std::chrono::steady_clock;
+  const auto started = profiling_ ? Clock::now() : Clock::time_point{};
   const std::size_t n = p_.size();
   for (std::size_t i = 0; i < n; ++i) {
     p_.fx[i] = 0;
     p_.fy[i] = -p_.mass[i] * gravity_;
     p_.torque[i] = 0;
   }
-  find_contacts();
+  if (rebuild_ || moved_half_a_skin()) find_contacts();
+  active_ = 0;
+  const auto searched = profiling_ ? Clock::now() : Clock::time_point{};
   for (Contact& c : contacts_) {
     const std::uint32_t i = c.i;
     if (c.j < n) {
@@ -201,7 +224,10 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
       const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
       const double d = std::sqrt(dx * dx + dy * dy);
       const double overlap = p_.radius[i] + p_.radius[j] - d;
-      if (overlap <= 0 || d == 0) continue;
+      if (overlap <= 0 || d == 0) {
+        c.tangential_spring_m = 0;  // a candidate apart: its spring is gone
+        continue;
+      }
       const double nx = dx / d, ny = dy / d;
       const double spin = p_.omega[i] * p_.radius[i] + p_.omega[j] * p_.radius[j];
       const double rel_x = p_.vx[i] - p_.vx[j] - spin * ny;
@@ -222,7 +248,10 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
       const Wall& wall = walls_[c.j - n];
       const double dist = (p_.x[i] - wall.point_x) * wall.normal_x + (p_.y[i] - wall.point_y) * wall.normal_y;
       const double overlap = p_.radius[i] - dist;
-      if (overlap <= 0) continue;
+      if (overlap <= 0) {
+        c.tangential_spring_m = 0;
+        continue;
+      }
       const double nx = -wall.normal_x, ny = -wall.normal_y;
       const double spin = p_.omega[i] * p_.radius[i];
       const double rel_x = p_.vx[i] - spin * ny;
@@ -235,11 +264,20 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
       p_.torque[i] += f.torque_i;
     }
     ++contact_evaluations_;
+    ++active_;
   }
   if (external) external(p_);
+  if (profiling_) {
+    const auto done = Clock::now();
+    timings_.contact_search_s += std::chrono::duration<double>(searched - started).count();
+    timings_.contact_forces_s += std::chrono::duration<double>(done - searched).count();
+  }
 }
 
 void DemWorld::step(double dt, const std::function<void(Particles&)>& external) {
+  using Clock = std::chrono::steady_clock;
+  const auto started = profiling_ ? Clock::now() : Clock::time_point{};
+  const double before = timings_.contact_search_s + timings_.contact_forces_s;
   const std::size_t n = p_.size();
   if (!forces_valid_) {
     compute_forces(dt, external);
@@ -272,6 +310,10 @@ void DemWorld::step(double dt, const std::function<void(Particles&)>& external) 
     p_.omega[i] += 0.5 * dt * (p_.torque[i] - old_torque_[i]) / p_.inertia[i];
   }
   ++steps_;
+  if (profiling_) {
+    const double total = std::chrono::duration<double>(Clock::now() - started).count();
+    timings_.integration_s += total - (timings_.contact_search_s + timings_.contact_forces_s - before);
+  }
 }
 
 double DemWorld::kinetic_energy_J() const {

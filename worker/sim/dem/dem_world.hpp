@@ -1,8 +1,9 @@
 // A 2-D discrete element method of disks (PARAMETERS.md "Sand pit"), the sand half of the
 // simulation. Particles are stored as a structure of arrays (the kernel reads a few contiguous
-// arrays); contacts are found with a uniform cell grid, visited in a fixed order (by particle
-// index, then neighbour index), and keep their tangential spring from step to step, so a run is
-// bit-for-bit reproducible.
+// arrays). Contact candidates (a Verlet list: pairs closer than their radii plus a skin) are found
+// with a uniform cell grid and kept until some disk has moved half a skin; they are visited in a
+// fixed order (by particle index, then neighbour index) and keep their tangential spring from step
+// to step, so a run is bit-for-bit reproducible.
 //
 // Integration is velocity Verlet: half kick, drift, forces at the new positions, half kick. The
 // velocity-dependent forces (dashpots, the tangential spring's increment) are evaluated with the
@@ -49,6 +50,13 @@ struct Contact {
   double tangential_spring_m = 0;  // xi: accumulated tangential displacement
 };
 
+/// Where a step's time goes, accumulated when profiling is on (wall seconds; never in results).
+struct DemTimings {
+  double contact_search_s = 0;  // grid and contact list
+  double contact_forces_s = 0;  // the contact law, and the external forces (the body's push)
+  double integration_s = 0;     // kicks and drift
+};
+
 class DemWorld {
  public:
   DemWorld(const ContactParams& params, double gravity_mps2, std::vector<Wall> walls,
@@ -63,6 +71,12 @@ class DemWorld {
   /// order. Particles more than one cell outside the grid's bounds are not seen.
   template <typename F>
   void for_each_near(double x0, double y0, double x1, double y1, F&& f) const {
+    // (The box is widened by the skin below: disks seen may lie slightly outside it.)
+    // Disks have moved by up to half a skin since the grid was built.
+    x0 -= skin_;
+    y0 -= skin_;
+    x1 += skin_;
+    y1 += skin_;
     if (nx_ == 0 || x1 < grid_x0_ - cell_ || y1 < grid_y0_ - cell_) return;
     const auto clamp_cell = [](double v, std::size_t n) {
       return v <= 0 ? std::size_t{0} : std::min(n - 1, static_cast<std::size_t>(v));
@@ -84,17 +98,28 @@ class DemWorld {
 
   const Particles& particles() const { return p_; }
   Particles& mutable_particles() { return p_; }
+  /// The contact candidates (touching or within the skin), sorted by (i, j).
   const std::vector<Contact>& contacts() const { return contacts_; }
-  std::vector<Wall>& walls() { return walls_; }
+  /// How many candidates touched at the last force evaluation.
+  std::size_t active_contacts() const { return active_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  void set_walls(std::vector<Wall> walls) {
+    walls_ = std::move(walls);
+    rebuild_ = true;
+  }
 
   double kinetic_energy_J() const;
   double potential_energy_J() const;   // gravity, zero at y = 0
   double elastic_energy_J() const;     // normal and tangential springs of the current contacts
   std::uint64_t steps() const { return steps_; }
+  /// Starts accumulating timings (off by default: a clock read costs little, but nothing).
+  void enable_profiling() { profiling_ = true; }
+  const DemTimings& timings() const { return timings_; }
   std::uint64_t contact_evaluations() const { return contact_evaluations_; }
 
  private:
   void find_contacts();
+  bool moved_half_a_skin() const;
   void compute_forces(double dt_s, const std::function<void(Particles&)>& external);
 
   ContactParams params_;
@@ -110,6 +135,12 @@ class DemWorld {
   std::uint64_t steps_ = 0;
   std::uint64_t contact_evaluations_ = 0;
   bool forces_valid_ = false;
+  bool rebuild_ = true;
+  double skin_ = 0;                          // Verlet skin (m)
+  std::vector<double> x_ref_, y_ref_;        // positions at the last rebuild
+  std::size_t active_ = 0;
+  bool profiling_ = false;
+  DemTimings timings_;
   // The grid of the last contact search.
   double grid_x0_ = 0, grid_y0_ = 0, cell_ = 1;
   std::size_t nx_ = 0, ny_ = 0;

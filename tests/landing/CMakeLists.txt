@@ -1,0 +1,9 @@
+# The coupled body-sand evaluation at full size: seconds per case, so not `unit`. The random
+# genome comparison of floating window and full pit takes minutes: label `long`.
+add_executable(test_landing test_landing.cpp)
+target_link_libraries(test_landing PRIVATE longjump_sim GTest::gtest GTest::gtest_main)
+longjump_target_warnings(test_landing)
+gtest_discover_tests(test_landing TEST_FILTER "Landing.*" PROPERTIES LABELS simulation
+  DISCOVERY_TIMEOUT 60 TEST_LIST landing_tests)
+gtest_discover_tests(test_landing TEST_FILTER "LandingLong.*" PROPERTIES LABELS long
+  DISCOVERY_TIMEOUT 60 TEST_LIST landing_long_tests)
