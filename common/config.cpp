@@ -236,6 +236,24 @@ void overlay(RunConfig& base, const RunConfig& layer) {
   base.MergeFrom(layer);
 }
 
+RunConfig expand_base_preset(RunConfig config, int depth) {
+  if (!config.has_base_preset()) return config;
+  if (depth > 8) fail("base_preset", config.base_preset(), "a chain of at most 8 presets without a cycle");
+  RunConfig base = expand_base_preset(load_preset_text_only(config.base_preset()), depth + 1);
+  config.clear_base_preset();
+  overlay(base, config);
+  return base;
+}
+
+RunConfig load_preset_text_only(std::string_view name) {
+  for (const auto& preset : embedded_presets()) {
+    if (preset.name == name) return parse_textproto(preset.text, "preset " + std::string(name));
+  }
+  std::string known;
+  for (const auto& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
+  fail("base_preset", "\"" + std::string(name) + "\"", known);
+}
+
 std::vector<std::string> preset_names() {
   std::vector<std::string> names;
   for (const auto& preset : embedded_presets()) names.emplace_back(preset.name);
@@ -245,7 +263,9 @@ std::vector<std::string> preset_names() {
 
 RunConfig load_preset(std::string_view name) {
   for (const auto& preset : embedded_presets()) {
-    if (preset.name == name) return parse_textproto(preset.text, "preset " + std::string(name));
+    if (preset.name != name) continue;
+    RunConfig config = parse_textproto(preset.text, "preset " + std::string(name));
+    return expand_base_preset(std::move(config), 0);
   }
   std::string known;
   for (const auto& n : preset_names()) known += (known.empty() ? "" : ", ") + n;

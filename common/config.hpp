@@ -41,8 +41,15 @@ void overlay(RunConfig& base, const RunConfig& layer);
 /// The preset names compiled into the binaries (deploy/configs/*.textproto), sorted.
 std::vector<std::string> preset_names();
 
-/// The parsed preset. Throws ConfigError listing the known presets when `name` is not one.
+/// The parsed preset, its base_preset chain resolved. Throws ConfigError listing the known
+/// presets when `name` is not one.
 RunConfig load_preset(std::string_view name);
+
+/// Resolves `config.base_preset` (recursively): the base preset overlaid with `config`.
+RunConfig expand_base_preset(RunConfig config, int depth = 0);
+
+/// The preset as written, base_preset unresolved.
+RunConfig load_preset_text_only(std::string_view name);
 
 /// The preset a run starts from when none is named: the problem's own preset for a benchmark
 /// problem given by a flag or file ("zdt1" for ZDT1), otherwise the built-in default paper-case1.

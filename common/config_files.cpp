@@ -24,7 +24,11 @@ ResolvedConfig resolve_config(const ConfigSources& sources) {
   RunConfig problem_hint = file_layer;
   overlay(problem_hint, sources.flags);
   ResolvedConfig resolved;
-  resolved.preset = sources.preset.empty() ? default_preset_for(problem_hint) : sources.preset;
+  // A file's base_preset stands for --preset when none is given on the command line.
+  std::string preset = sources.preset;
+  if (preset.empty() && file_layer.has_base_preset()) preset = file_layer.base_preset();
+  file_layer.clear_base_preset();
+  resolved.preset = preset.empty() ? default_preset_for(problem_hint) : preset;
   RunConfig layered = load_preset(resolved.preset);
   overlay(layered, file_layer);
   overlay(layered, sources.flags);

@@ -312,7 +312,7 @@ class Run {
     const auto& row = state_.history.back();
     const double per_generation = elapsed_s / static_cast<double>(state_.completed);
     const double eta = per_generation * static_cast<double>(config_.generations() - state_.completed);
-    std::printf("generation %u/%u  evaluations %llu  %.0f eval/s  workers %zu  failed %llu  "
+    std::printf("generation %u/%u  evaluations %llu  %.3g eval/s  workers %zu  failed %llu  "
                 "hypervolume %.6f  ETA %s\n",
                 state_.completed, config_.generations(),
                 static_cast<unsigned long long>(row.evaluations()),

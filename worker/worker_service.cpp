@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <future>
 #include <map>
 #include <memory>
 #include <optional>
@@ -135,6 +136,7 @@ class WorkerSession {
         if (e.num() == EINTR) continue;
         throw;
       }
+      collect_builds();
       if (items[1].revents & ZMQ_POLLIN) forward_results(welcomed ? &dealer : nullptr);
       if (!(items[0].revents & ZMQ_POLLIN)) continue;
 
@@ -205,28 +207,47 @@ class WorkerSession {
   }
 
   void on_config_reply(const v1::ConfigReply& reply) {
-    requested_.erase(reply.config_hash());
-    auto waiting = waiting_for_config_.extract(reply.config_hash());
-    std::shared_ptr<const Evaluator> evaluator;
-    std::string error;
+    const std::string& hash = reply.config_hash();
+    if (evaluators_.count(hash) != 0 || building_.count(hash) != 0) return;
     try {
       const RunConfig effective = make_effective(reply.config());
-      if (config_hash(effective) != reply.config_hash()) {
-        error = "the master's config does not match its hash " + reply.config_hash();
-      } else {
-        evaluator = make_evaluator(effective);
+      if (config_hash(effective) != hash) {
+        spdlog::error("the master's config does not match its hash {}; its tasks stay unanswered", hash);
+        return;
       }
+      // Building an evaluator can take seconds (the long jump settles its sand bed): do it off
+      // the I/O thread, which must keep the heartbeats going.
+      building_[hash] = std::async(std::launch::async, [effective] {
+        return std::shared_ptr<const Evaluator>(make_evaluator(effective));
+      });
     } catch (const ConfigError& e) {
-      error = e.what();
+      spdlog::error("cannot evaluate config {}: {}", hash, e.what());
     }
-    if (!evaluator) {
-      // Tasks stay unanswered: the master's leases re-dispatch them to workers that can.
-      spdlog::error("cannot evaluate config {}: {}", reply.config_hash(), error);
-      return;
+  }
+
+  // Moves finished evaluator builds into the cache and starts the tasks that waited for them.
+  void collect_builds() {
+    for (auto it = building_.begin(); it != building_.end();) {
+      if (it->second.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+        ++it;
+        continue;
+      }
+      const std::string hash = it->first;
+      std::shared_ptr<const Evaluator> evaluator;
+      try {
+        evaluator = it->second.get();
+      } catch (const std::exception& e) {
+        // Tasks stay unanswered: the master's leases re-dispatch them to workers that can.
+        spdlog::error("cannot evaluate config {}: {}", hash, e.what());
+      }
+      it = building_.erase(it);
+      requested_.erase(hash);
+      auto waiting = waiting_for_config_.extract(hash);
+      if (!evaluator) continue;
+      evaluators_[hash] = evaluator;
+      if (waiting.empty()) continue;
+      for (auto& task : waiting.mapped()) pool_->submit({evaluator, std::move(task)});
     }
-    evaluators_[reply.config_hash()] = evaluator;
-    if (waiting.empty()) return;
-    for (auto& task : waiting.mapped()) pool_->submit({evaluator, std::move(task)});
   }
 
   // Stop taking tasks, let the running ones finish, report them, and end.
@@ -254,6 +275,7 @@ class WorkerSession {
   bool welcomed_once_ = false;
   std::map<std::string, std::shared_ptr<const Evaluator>> evaluators_;
   std::map<std::string, std::vector<v1::Task>> waiting_for_config_;
+  std::map<std::string, std::future<std::shared_ptr<const Evaluator>>> building_;
   std::set<std::string> requested_;
   std::vector<std::string> held_results_;
 };

@@ -7,3 +7,7 @@ gtest_discover_tests(test_landing TEST_FILTER "Landing.*" PROPERTIES LABELS simu
   DISCOVERY_TIMEOUT 60 TEST_LIST landing_tests)
 gtest_discover_tests(test_landing TEST_FILTER "LandingLong.*" PROPERTIES LABELS long
   DISCOVERY_TIMEOUT 60 TEST_LIST landing_long_tests)
+
+longjump_test(test_quick_run LABEL integration SOURCES test_quick_run.cpp LIBS)
+target_compile_definitions(test_quick_run PRIVATE LONGJUMP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(test_quick_run longjump-master longjump-worker)
