@@ -166,6 +166,7 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!sand->has_pit_length_m()) sand->set_pit_length_m(9.0);
   if (!sand->has_window_length_m()) sand->set_window_length_m(2.5);
   if (!sand->has_window_lead_m()) sand->set_window_lead_m(0.8);
+  if (!sand->has_window_rear_margin_m()) sand->set_window_rear_margin_m(0.3);
   if (!sand->has_bed_seed()) sand->set_bed_seed(1);
   if (!sand->has_settle_time_limit_s()) sand->set_settle_time_limit_s(2.0);
   if (!sand->has_settle_speed_mps()) sand->set_settle_speed_mps(0.005);

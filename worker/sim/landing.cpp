@@ -128,10 +128,13 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
     // Lay the sand once a body point nears the surface over the pit.
     if (!pit) {
       double low_y = std::numeric_limits<double>::infinity(), low_x = 0;
+      double body_rear = std::numeric_limits<double>::infinity();
       for (std::size_t s = 0; s < n_seg; ++s) {
         const Capsule cap = capsule_at(body.segments[s], &q_start[3 * s], &v_start[3 * s], 0);
+        const double r = body.segments[s].capsule_radius_m;
+        body_rear = std::min({body_rear, cap.ax - r, cap.bx - r});
         for (const auto& [x, y] : {std::pair{cap.ax, cap.ay}, std::pair{cap.bx, cap.by}}) {
-          const double bottom = y - body.segments[s].capsule_radius_m;
+          const double bottom = y - r;
           if (x > sand.pit_start_m - sand.coupling_margin_m && bottom < low_y) {
             low_y = bottom;
             low_x = x;
@@ -139,7 +142,11 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
         }
       }
       if (low_y < sand.coupling_margin_m && t0 > 0) {
-        pit.emplace(sand, low_x - 0.25 * sand.block_length_m());
+        // A quarter of the window behind the first touch, and never in front of a body part
+        // trailing behind it (an arm swung back lands too).
+        const double rear = std::min(low_x - 0.25 * sand.block_length_m(),
+                                     body_rear - sand.window_rear_margin_m);
+        pit.emplace(sand, rear);
         if (profile) pit->world().enable_profiling();
         out.coupled_from_s = t0;
         out.particles = pit->world().particles().size();
@@ -217,11 +224,14 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
       continue;
     }
     double front = -std::numeric_limits<double>::infinity();
+    double rear = std::numeric_limits<double>::infinity();
     for (std::size_t s = 0; s < n_seg; ++s) {
       const Capsule cap = capsule_at(body.segments[s], &state.q[3 * s], &state.v[3 * s], 0);
-      front = std::max({front, cap.ax, cap.bx});
+      const double r = body.segments[s].capsule_radius_m;
+      front = std::max({front, cap.ax + r, cap.bx + r});
+      rear = std::min({rear, cap.ax - r, cap.bx - r});
     }
-    pit->follow(front, state.t_s);
+    pit->follow(front, rear, state.t_s);
     if (std::string why = pit->escaped(); !why.empty()) {
       out.error = why + " at t = " + std::to_string(state.t_s) + " s";
       break;

@@ -38,6 +38,9 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   if (!(c.window_lead_m() >= 0 && c.window_lead_m() < c.window_length_m())) {
     fail("sand.window_lead_m", c.window_lead_m(), "0 or more and less than sand.window_length_m");
   }
+  if (!(c.window_rear_margin_m() >= 0 && c.window_rear_margin_m() < c.window_length_m())) {
+    fail("sand.window_rear_margin_m", c.window_rear_margin_m(), "0 or more and less than sand.window_length_m");
+  }
   if (!(c.body_restitution() > 0 && c.body_restitution() <= 1)) fail("sand.body_restitution", c.body_restitution(), "more than 0 and at most 1");
   if (!(c.body_friction() >= 0)) fail("sand.body_friction", c.body_friction(), "0 or more");
   if (!std::isfinite(c.pit_start_m())) fail("sand.pit_start_m", c.pit_start_m(), "a finite number");
@@ -102,6 +105,7 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   m.pit_start_m = c.pit_start_m();
   m.pit_length_m = std::ceil(c.pit_length_m() / spec.length_m) * spec.length_m;
   m.window_lead_m = c.window_lead_m();
+  m.window_rear_margin_m = c.window_rear_margin_m();
   m.coupling_margin_m = c.coupling_margin_m();
   m.escape_distance_m = c.escape_distance_m();
   return m;

@@ -36,6 +36,7 @@ struct SandModel {
   double pit_start_m = 0;
   double pit_length_m = 0;                // whole blocks (rounded up)
   double window_lead_m = 0;
+  double window_rear_margin_m = 0;
   double coupling_margin_m = 0;
   double escape_distance_m = 0;
   double dt_s = 0;                        // the sand's step (also the coupled body's substep)

@@ -74,12 +74,13 @@ void SandPit::set_walls() {
   world_.set_walls({{0, -model_.depth_m(), 0, 1}, {rear, 0, 1, 0}, {front, 0, -1, 0}});
 }
 
-std::size_t SandPit::follow(double body_front_x_m, double t_s) {
+std::size_t SandPit::follow(double body_front_x_m, double body_rear_x_m, double t_s) {
   if (model_.mode != v1::FLOATING) return 0;
   std::size_t moved = 0;
   const dem::Particles& block = model_.block.particles;
   const auto columns = static_cast<long>(model_.columns);
-  while (front_x_m() < body_front_x_m + model_.window_lead_m) {
+  while (front_x_m() < body_front_x_m + model_.window_lead_m &&
+         rear_x_m() + model_.column_width_m <= body_rear_x_m - model_.window_rear_margin_m) {
     const long b = ((first_column_ % columns) + columns) % columns;
     const std::vector<std::uint32_t>& ids = members_[static_cast<std::size_t>(b)];
     // The imprint this column carries leaves with it: record it first.

@@ -2,7 +2,8 @@
 // whole pit (FULL) or the floating window (FLOATING), and the window's bookkeeping.
 //
 // The floating window covers `columns` consecutive global columns [first, first + columns). When
-// the athlete's front gets within window_lead of the window's front, the rearmost column is
+// the athlete's front gets within window_lead of the window's front (and the athlete is clear of
+// the rearmost column by window_rear_margin), the rearmost column is
 // recorded (its particles' state goes to `marks`, the imprint left behind) and its particles are
 // put back, settled as in the block, one window length further on: the particle count never
 // changes, and the sand that enters at the front is settled sand, not loose.
@@ -33,9 +34,10 @@ class SandPit {
   double rear_x_m() const;
   double front_x_m() const;
 
-  /// FLOATING: moves rear columns to the front while front_x_m() < body_front_x_m + lead.
-  /// Returns how many columns moved.
-  std::size_t follow(double body_front_x_m, double t_s);
+  /// FLOATING: moves rear columns to the front while the front is less than the lead ahead of
+  /// the body's front and the rear column lies wholly more than the rear margin behind the body's
+  /// rearmost point. Returns how many columns moved.
+  std::size_t follow(double body_front_x_m, double body_rear_x_m, double t_s);
 
   /// Empty if every disk is inside the pit's bounds (widened by escape_distance_m); otherwise
   /// why not.
