@@ -10,6 +10,7 @@ add_custom_command(
 add_library(longjump_common STATIC
   config.cpp
   config_files.cpp
+  stop_signal.cpp
   envelope.cpp
   genome.cpp
   logging.cpp

@@ -3,9 +3,7 @@
 #include <cmath>
 
 namespace longjump {
-namespace {
-
-std::size_t benchmark_genes(v1::Problem p) {
+std::size_t benchmark_variable_count(v1::Problem p) {
   switch (p) {
     case v1::ZDT1:
     case v1::ZDT2:
@@ -16,8 +14,6 @@ std::size_t benchmark_genes(v1::Problem p) {
     default: return 0;
   }
 }
-
-}  // namespace
 
 ProblemInfo problem_info(const RunConfig& effective) {
   ProblemInfo info;
@@ -47,7 +43,7 @@ ProblemInfo problem_info(const RunConfig& effective) {
     }
     return info;
   }
-  info.layout.genes = benchmark_genes(effective.problem());
+  info.layout.genes = benchmark_variable_count(effective.problem());
   const std::size_t n = effective.problem() == v1::DTLZ2 ? 3 : 2;
   for (std::size_t i = 1; i <= n; ++i) {
     info.objective_columns.push_back("f" + std::to_string(i));

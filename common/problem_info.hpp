@@ -20,6 +20,10 @@ struct ProblemInfo {
 
 ProblemInfo problem_info(const RunConfig& effective);
 
+/// Decision variables of a benchmark problem (ZDT1-3: 30, ZDT4, ZDT6: 10, DTLZ2: 12); 0 for any
+/// other problem.
+std::size_t benchmark_variable_count(v1::Problem problem);
+
 /// The objective vector as SPEA2 minimises it: maximised objectives negated.
 std::vector<double> to_minimised(const ProblemInfo& info, const std::vector<double>& objectives);
 

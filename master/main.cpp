@@ -19,24 +19,12 @@
 #include "common/config.hpp"
 #include "common/config_files.hpp"
 #include "common/logging.hpp"
+#include "common/stop_signal.hpp"
 #include "master/checkpoint_store.hpp"
 #include "master/run_driver.hpp"
 #include "worker/evaluator.hpp"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
-
-void install_signal_handlers() {
-  struct sigaction action{};
-  action.sa_handler = on_stop_signal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGTERM, &action, nullptr);
-  sigaction(SIGINT, &action, nullptr);
-  signal(SIGPIPE, SIG_IGN);
-}
 
 std::uint32_t to_u32(const std::string& field, std::int64_t value) {
   if (value < 0 || value > std::numeric_limits<std::uint32_t>::max()) {
@@ -152,9 +140,8 @@ int main(int argc, char** argv) {
     options.resume = resume;
     options.local_workers = local_workers;
     options.bind_endpoint = bind.empty() ? "tcp://127.0.0.1:*" : bind;
-    options.stop = &g_stop;
+    options.stop = &longjump::install_stop_signals();
     options.worker_log_level = log_level;
-    install_signal_handlers();
     return longjump::run_optimisation(effective, options);
   } catch (const longjump::ConfigError& e) {
     std::cerr << "longjump-master: error: " << e.what() << "\n";

@@ -15,22 +15,11 @@
 #include <zmq.hpp>
 
 #include "common/logging.hpp"
+#include "common/stop_signal.hpp"
 #include "worker/simulate_command.hpp"
 #include "worker/worker_service.hpp"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
-
-void install_signal_handlers() {
-  struct sigaction action{};
-  action.sa_handler = on_stop_signal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGTERM, &action, nullptr);
-  sigaction(SIGINT, &action, nullptr);
-}
 
 // A worker spawned by an embedded master must not outlive it (the master restarts its own
 // workers; orphans would wait forever for a master that is gone).
@@ -38,7 +27,7 @@ void follow_parent_if_asked() {
   const char* parent = std::getenv("LONGJUMP_EXIT_WITH_PARENT");
   if (parent == nullptr) return;
   prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (std::to_string(getppid()) != parent) g_stop.store(true);  // the parent died before prctl
+  if (std::to_string(getppid()) != parent) longjump::request_stop();  // it died before prctl
 }
 
 }  // namespace
@@ -101,10 +90,10 @@ int main(int argc, char** argv) {
               << " (allowed: an endpoint such as tcp://master-host:5555 or ipc:///tmp/longjump.sock)\n";
     return 2;
   }
-  install_signal_handlers();
+  const std::atomic<bool>& stop = longjump::install_stop_signals();
   follow_parent_if_asked();
   try {
-    return longjump::run_worker(options, g_stop, nullptr);
+    return longjump::run_worker(options, stop, nullptr);
   } catch (const std::exception& e) {
     spdlog::critical("worker failed: {}", e.what());
     return 1;

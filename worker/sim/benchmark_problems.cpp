@@ -1,5 +1,7 @@
 #include "worker/sim/benchmark_problems.hpp"
 
+#include "common/problem_info.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -11,16 +13,9 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 std::size_t variable_count(v1::Problem problem) {
-  switch (problem) {
-    case v1::ZDT1:
-    case v1::ZDT2:
-    case v1::ZDT3: return 30;
-    case v1::ZDT4:
-    case v1::ZDT6: return 10;
-    case v1::DTLZ2: return 12;
-    default:
-      throw std::invalid_argument("problem " + std::to_string(problem) + " is not a benchmark");
-  }
+  const std::size_t n = benchmark_variable_count(problem);
+  if (n == 0) throw std::invalid_argument("problem " + std::to_string(problem) + " is not a benchmark");
+  return n;
 }
 
 // g of ZDT1-3: 1 + 9 * mean of x_2..x_n.

@@ -1,7 +1,5 @@
 #include "worker/sim/flight.hpp"
 
-#include "worker/sim/moving_peak.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -215,8 +213,8 @@ FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
   FlightOutcome out;
   BodyState state = takeoff_state(model);
   BodyIntegrator integrator(model, controls, options.baumgarte);
+  StepMonitor monitor(model, options.trace);
   const auto points = end_points(model);
-  const auto loaded = load_joints(model);
   std::vector<double> xs(points.size()), ys(points.size());
   std::vector<double> previous_x(points.size()), previous_y(points.size());
   const auto locate_points = [&](const std::vector<double>& q, std::vector<double>& x,
@@ -230,27 +228,8 @@ FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
   };
   locate_points(state.q, previous_x, previous_y);
 
-  const auto record_trace = [&](double t_s, const std::vector<double>& q, const BodyState& s) {
-    FlightTrace& tr = *options.trace;
-    tr.time_s.push_back(t_s);
-    tr.q.push_back(q);
-    tr.joint_angle_rad.push_back(s.joint_angle_rad);
-    tr.com_m.push_back(centre_of_mass(model, q));
-    tr.activation.push_back(s.muscle_activation);
-    tr.muscle_force_N.push_back(s.muscle_force_N);
-    tr.reaction_N.push_back(s.reaction_N);
-    std::vector<double> axial(model.joints.size());
-    for (std::size_t j = 0; j < model.joints.size(); ++j) {
-      axial[j] = axial_joint_force(model, q, s.reaction_N, j);
-    }
-    tr.axial_N.push_back(std::move(axial));
-  };
-
   const auto total_steps = static_cast<std::uint64_t>(std::llround(model.duration_s / model.body_dt_s));
-  const auto trace_every = std::max<std::uint64_t>(
-      1, static_cast<std::uint64_t>(std::llround(model.trace_interval_s / model.body_dt_s)));
   std::vector<double> q_start(state.q.size());
-  std::vector<MovingPeak> load_peaks(loaded.size(), MovingPeak(model.joint_load_filter_steps()));
   out.distance_m = std::numeric_limits<double>::infinity();
 
   for (std::uint64_t step = 0; step < total_steps; ++step) {
@@ -261,26 +240,8 @@ FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
       break;
     }
     ++out.steps;
-    // The derived fields (reactions, forces) describe the step's start: pair them with q_start.
-    if (options.trace && step % trace_every == 0) record_trace(t0, q_start, state);
-    if (out.touched_down) {
-      for (std::size_t k = 0; k < loaded.size(); ++k) {
-        load_peaks[k].add(axial_joint_force(model, q_start, state.reaction_N, static_cast<std::size_t>(loaded[k])));
-        out.peak_joint_load_N = std::max(out.peak_joint_load_N, load_peaks[k].peak());
-      }
-    }
-    if (!all_finite(state.q) || !all_finite(state.v)) {
-      out.error = "the body state is not finite at t = " + std::to_string(state.t_s) + " s";
-      break;
-    }
-    const double separation = integrator.max_separation(state);
-    out.max_joint_separation_m = std::max(out.max_joint_separation_m, separation);
-    if (separation > model.max_joint_separation_m) {
-      out.error = "joint constraint drift of " + std::to_string(separation) + " m at t = " +
-                  std::to_string(state.t_s) + " s exceeds simulation.max_joint_separation_m = " +
-                  std::to_string(model.max_joint_separation_m) + " m";
-      break;
-    }
+    out.error = monitor.after_step(step, t0, q_start, state, integrator, out.touched_down);
+    if (!out.error.empty()) break;
     locate_points(state.q, xs, ys);
     for (std::size_t p = 0; p < points.size(); ++p) {
       if (!(previous_y[p] > 0 && ys[p] <= 0)) continue;
@@ -300,12 +261,59 @@ FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
   }
   if (out.error.empty()) {
     out.ok = true;
-    if (integrator.evaluate(state) && options.trace) record_trace(state.t_s, state.q, state);
+    if (integrator.evaluate(state) && options.trace) record_sample(model, state.t_s, state.q, state, *options.trace);
   }
   if (!out.touched_down) out.distance_m = 0;
   out.effort = state.effort_integral / model.duration_s;
+  out.peak_joint_load_N = monitor.peak_joint_load_N();
+  out.max_joint_separation_m = monitor.max_joint_separation_m();
   out.final_state = std::move(state);
   return out;
+}
+
+void record_sample(const BodyModel& model, double t_s, const std::vector<double>& q,
+                   const BodyState& derived, FlightTrace& trace) {
+  trace.time_s.push_back(t_s);
+  trace.q.push_back(q);
+  trace.joint_angle_rad.push_back(derived.joint_angle_rad);
+  trace.com_m.push_back(centre_of_mass(model, q));
+  trace.activation.push_back(derived.muscle_activation);
+  trace.muscle_force_N.push_back(derived.muscle_force_N);
+  trace.reaction_N.push_back(derived.reaction_N);
+  std::vector<double> axial(model.joints.size());
+  for (std::size_t j = 0; j < model.joints.size(); ++j) axial[j] = axial_joint_force(model, q, derived.reaction_N, j);
+  trace.axial_N.push_back(std::move(axial));
+}
+
+StepMonitor::StepMonitor(const BodyModel& model, FlightTrace* trace)
+    : model_(model),
+      trace_(trace),
+      trace_every_(std::max<std::uint64_t>(
+          1, static_cast<std::uint64_t>(std::llround(model.trace_interval_s / model.body_dt_s)))),
+      loaded_(load_joints(model)),
+      peaks_(loaded_.size(), MovingPeak(model.joint_load_filter_steps())) {}
+
+std::string StepMonitor::after_step(std::uint64_t step, double t0_s, const std::vector<double>& q_start,
+                                    const BodyState& state, const BodyIntegrator& integrator,
+                                    bool touched) {
+  if (trace_ && step % trace_every_ == 0) record_sample(model_, t0_s, q_start, state, *trace_);
+  if (touched) {
+    for (std::size_t k = 0; k < loaded_.size(); ++k) {
+      peaks_[k].add(axial_joint_force(model_, q_start, state.reaction_N, static_cast<std::size_t>(loaded_[k])));
+      peak_ = std::max(peak_, peaks_[k].peak());
+    }
+  }
+  if (!all_finite(state.q) || !all_finite(state.v)) {
+    return "the body state is not finite at t = " + std::to_string(state.t_s) + " s";
+  }
+  const double separation = integrator.max_separation(state);
+  max_separation_ = std::max(max_separation_, separation);
+  if (separation > model_.max_joint_separation_m) {
+    return "joint constraint drift of " + std::to_string(separation) + " m at t = " +
+           std::to_string(state.t_s) + " s exceeds simulation.max_joint_separation_m = " +
+           std::to_string(model_.max_joint_separation_m) + " m";
+  }
+  return {};
 }
 
 }  // namespace longjump::sim

@@ -15,6 +15,7 @@
 #include "worker/sim/activation_spline.hpp"
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/body_state.hpp"
+#include "worker/sim/moving_peak.hpp"
 #include "worker/sim/multibody.hpp"
 
 namespace longjump::sim {
@@ -100,5 +101,32 @@ class BodyIntegrator {
 
 FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
                               const FlightOptions& options);
+
+/// What every evaluation loop does after a body step, whatever touches the body: the trace
+/// sample, the J3 filter after the first contact, and the divergence checks. Shared by the
+/// flight and the landing.
+class StepMonitor {
+ public:
+  StepMonitor(const BodyModel& model, FlightTrace* trace);
+  /// After integrator.step(state): `q_start` is the state's positions at the step's start, which
+  /// its derived fields (reactions, forces) describe. Returns a reason if the state diverged.
+  std::string after_step(std::uint64_t step, double t0_s, const std::vector<double>& q_start,
+                         const BodyState& state, const BodyIntegrator& integrator, bool touched);
+  double peak_joint_load_N() const { return peak_; }
+  double max_joint_separation_m() const { return max_separation_; }
+
+ private:
+  const BodyModel& model_;
+  FlightTrace* trace_;
+  std::uint64_t trace_every_;
+  std::vector<int> loaded_;         // hip, knee, ankle
+  std::vector<MovingPeak> peaks_;
+  double peak_ = 0;
+  double max_separation_ = 0;
+};
+
+/// Appends one sample of the body (positions q at t_s, derived fields from `derived`).
+void record_sample(const BodyModel& model, double t_s, const std::vector<double>& q,
+                   const BodyState& derived, FlightTrace& trace);
 
 }  // namespace longjump::sim

@@ -7,7 +7,6 @@
 #include <optional>
 
 #include "worker/sim/dem/capsule_contact.hpp"
-#include "worker/sim/moving_peak.hpp"
 
 namespace longjump::sim {
 namespace {
@@ -25,19 +24,6 @@ Capsule capsule_at(const Segment& s, const double* q, const double* v, double ta
   return {x + back * c, y + back * sn, x + front * c, y + front * sn};
 }
 
-std::vector<int> load_joints(const BodyModel& model) {
-  std::vector<int> joints;
-  for (const char* name : {"hip", "knee", "ankle"}) {
-    const int j = model.joint_index(name);
-    if (j >= 0) joints.push_back(j);
-  }
-  return joints;
-}
-
-bool all_finite(const std::vector<double>& v) {
-  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
-}
-
 }  // namespace
 
 LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
@@ -47,19 +33,16 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
   BodyState state = takeoff_state(body);
   BodyIntegrator integrator(body, controls, true);
   const std::size_t n_seg = body.segments.size();
-  const auto loaded = load_joints(body);
+  StepMonitor monitor(body, trace ? &trace->body : nullptr);
   std::vector<double> external(body.dof(), 0.0);
   std::vector<double> q_start(body.dof()), v_start(body.dof());
   std::optional<SandPit> pit;
-  std::vector<MovingPeak> load_peaks(loaded.size(), MovingPeak(body.joint_load_filter_steps()));
   out.distance_m = std::numeric_limits<double>::infinity();
 
   const double dt_body = body.body_dt_s;
   const auto n_sub = static_cast<std::size_t>(std::max(1.0, std::ceil(dt_body / sand.dt_s)));
   const double dt_sand = dt_body / static_cast<double>(n_sub);
   const auto total_steps = static_cast<std::uint64_t>(std::llround(body.duration_s / dt_body));
-  const auto trace_every = std::max<std::uint64_t>(
-      1, static_cast<std::uint64_t>(std::llround(body.trace_interval_s / dt_body)));
   double next_frame_s = 0;
   double max_disk_radius = 0;
   for (const double r : sand.block.particles.radius) max_disk_radius = std::max(max_disk_radius, r);
@@ -174,41 +157,12 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
     }
     integrator.set_external(nullptr);
     ++out.steps;
-    if (trace && step % trace_every == 0) {
-      FlightTrace& tr = trace->body;
-      tr.time_s.push_back(t0);
-      tr.q.push_back(q_start);
-      tr.joint_angle_rad.push_back(state.joint_angle_rad);
-      tr.com_m.push_back(centre_of_mass(body, q_start));
-      tr.activation.push_back(state.muscle_activation);
-      tr.muscle_force_N.push_back(state.muscle_force_N);
-      tr.reaction_N.push_back(state.reaction_N);
-      std::vector<double> axial(body.joints.size());
-      for (std::size_t j = 0; j < body.joints.size(); ++j) axial[j] = axial_joint_force(body, q_start, state.reaction_N, j);
-      tr.axial_N.push_back(std::move(axial));
-    }
     if (trace && pit && t0 >= next_frame_s) {
       trace->frames.push_back(pit->snapshot(t0));
       next_frame_s = t0 + trace->frame_interval_s;
     }
-    if (out.touched_sand) {
-      for (std::size_t k = 0; k < loaded.size(); ++k) {
-        load_peaks[k].add(axial_joint_force(body, q_start, state.reaction_N, static_cast<std::size_t>(loaded[k])));
-        out.peak_joint_load_N = std::max(out.peak_joint_load_N, load_peaks[k].peak());
-      }
-    }
-    if (!all_finite(state.q) || !all_finite(state.v)) {
-      out.error = "the body state is not finite at t = " + std::to_string(state.t_s) + " s";
-      break;
-    }
-    const double separation = integrator.max_separation(state);
-    out.max_joint_separation_m = std::max(out.max_joint_separation_m, separation);
-    if (separation > body.max_joint_separation_m) {
-      out.error = "joint constraint drift of " + std::to_string(separation) + " m at t = " +
-                  std::to_string(state.t_s) + " s exceeds simulation.max_joint_separation_m = " +
-                  std::to_string(body.max_joint_separation_m) + " m";
-      break;
-    }
+    out.error = monitor.after_step(step, t0, q_start, state, integrator, out.touched_sand);
+    if (!out.error.empty()) break;
     if (!pit) {
       // Over the runway, short of the pit: the jump is void, not a landing.
       bool short_landing = false;
@@ -250,6 +204,8 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
     out.error = "the body never touched the sand within simulation.duration_s";
   }
   out.ok = out.error.empty();
+  out.peak_joint_load_N = monitor.peak_joint_load_N();
+  out.max_joint_separation_m = monitor.max_joint_separation_m();
   if (!out.touched_sand) out.distance_m = 0;
   out.effort = state.effort_integral / body.duration_s;
   return out;
