@@ -46,8 +46,12 @@ void landing(benchmark::State& bench, v1::SandMode mode) {
   bench.counters["distance_m"] = out.distance_m;
 }
 
-void BM_Case1EvaluationFloating(benchmark::State& bench) { landing(bench, v1::FLOATING); }
-void BM_Case1EvaluationFull(benchmark::State& bench) { landing(bench, v1::FULL); }
+void BM_Case1EvaluationFloating(benchmark::State& bench) {
+  landing(bench, v1::FLOATING);
+}
+void BM_Case1EvaluationFull(benchmark::State& bench) {
+  landing(bench, v1::FULL);
+}
 BENCHMARK(BM_Case1EvaluationFloating)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_Case1EvaluationFull)->Iterations(1)->Unit(benchmark::kSecond);
 

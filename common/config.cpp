@@ -49,21 +49,26 @@ template <typename T>
 void check_range(const std::string& field, T value, T lo, T hi) {
   if (!(value >= lo && value <= hi)) {
     if constexpr (std::is_floating_point_v<T>) {
-      fail(field, format_double(static_cast<double>(value)),
-           format_double(static_cast<double>(lo)) + " to " + format_double(static_cast<double>(hi)));
+      fail(
+          field, format_double(static_cast<double>(value)),
+          format_double(static_cast<double>(lo)) + " to " + format_double(static_cast<double>(hi)));
     } else {
       fail(field, std::to_string(value), std::to_string(lo) + " to " + std::to_string(hi));
     }
   }
 }
 
-bool is_benchmark(v1::Problem p) { return p != v1::LONGJUMP && p != v1::PROBLEM_UNSPECIFIED; }
+bool is_benchmark(v1::Problem p) {
+  return p != v1::LONGJUMP && p != v1::PROBLEM_UNSPECIFIED;
+}
 
-std::size_t benchmark_objective_count(v1::Problem p) { return p == v1::DTLZ2 ? 3 : 2; }
+std::size_t benchmark_objective_count(v1::Problem p) {
+  return p == v1::DTLZ2 ? 3 : 2;
+}
 
 const std::map<std::string, v1::Problem>& problem_names() {
   static const std::map<std::string, v1::Problem> names = {
-      {"longjump", v1::LONGJUMP}, {"zdt1", v1::ZDT1}, {"zdt2", v1::ZDT2}, {"zdt3", v1::ZDT3},
+      {"longjump", v1::LONGJUMP}, {"zdt1", v1::ZDT1}, {"zdt2", v1::ZDT2},  {"zdt3", v1::ZDT3},
       {"zdt4", v1::ZDT4},         {"zdt6", v1::ZDT6}, {"dtlz2", v1::DTLZ2}};
   return names;
 }
@@ -76,10 +81,14 @@ std::string joined_problem_names() {
 
 std::string objective_name(v1::Objective o) {
   switch (o) {
-    case v1::DISTANCE: return "distance";
-    case v1::EFFORT: return "effort";
-    case v1::JOINT_LOAD: return "joint_load";
-    default: return "unspecified";
+    case v1::DISTANCE:
+      return "distance";
+    case v1::EFFORT:
+      return "effort";
+    case v1::JOINT_LOAD:
+      return "joint_load";
+    default:
+      return "unspecified";
   }
 }
 
@@ -149,7 +158,8 @@ void fill_longjump_defaults(RunConfig& c) {
 
   auto* sand = c.mutable_sand();
   if (!sand->has_mode()) sand->set_mode(v1::FLOATING);
-  if (sand->mode() == v1::SAND_MODE_UNSPECIFIED) fail("sand.mode", "unspecified", "FLOATING, FULL, NONE");
+  if (sand->mode() == v1::SAND_MODE_UNSPECIFIED)
+    fail("sand.mode", "unspecified", "FLOATING, FULL, NONE");
   if (!sand->has_min_radius_m()) sand->set_min_radius_m(0.008);
   if (!sand->has_max_radius_m()) sand->set_max_radius_m(0.012);
   if (!sand->has_particle_density_kg_m3()) sand->set_particle_density_kg_m3(2650);
@@ -239,7 +249,8 @@ void overlay(RunConfig& base, const RunConfig& layer) {
 
 RunConfig expand_base_preset(RunConfig config, int depth) {
   if (!config.has_base_preset()) return config;
-  if (depth > 8) fail("base_preset", config.base_preset(), "a chain of at most 8 presets without a cycle");
+  if (depth > 8)
+    fail("base_preset", config.base_preset(), "a chain of at most 8 presets without a cycle");
   RunConfig base = expand_base_preset(load_preset_text_only(config.base_preset()), depth + 1);
   config.clear_base_preset();
   overlay(base, config);
@@ -291,8 +302,9 @@ RunConfig make_effective(const RunConfig& layered) {
   if (benchmark) {
     if (c.objectives_size() > 0) {
       fail("objectives", objective_list_text(c),
-           "none for problem " + problem + ", whose objectives are fixed; objectives apply to "
-           "problem longjump");
+           "none for problem " + problem +
+               ", whose objectives are fixed; objectives apply to "
+               "problem longjump");
     }
     if (c.has_sand()) fail("sand", "set", "no sand section for problem " + problem);
     if (c.has_body() || c.has_simulation()) {
@@ -333,11 +345,10 @@ RunConfig make_effective(const RunConfig& layered) {
   if (!c.has_benchmark_delay_ms()) c.set_benchmark_delay_ms(0);
   check_range<std::uint32_t>("benchmark_delay_ms", c.benchmark_delay_ms(), 0, kMaxBenchmarkDelayMs);
   if (!c.has_density_k()) c.set_density_k(0);
-  check_range<std::uint32_t>("density_k", c.density_k(), 0,
-                             c.population() + c.archive_size() - 1);
+  check_range<std::uint32_t>("density_k", c.density_k(), 0, c.population() + c.archive_size() - 1);
 
-  const std::size_t n_objectives =
-      benchmark ? benchmark_objective_count(c.problem()) : static_cast<std::size_t>(c.objectives_size());
+  const std::size_t n_objectives = benchmark ? benchmark_objective_count(c.problem())
+                                             : static_cast<std::size_t>(c.objectives_size());
   if (c.hypervolume_reference_size() == 0 && benchmark) {
     for (std::size_t i = 0; i < n_objectives; ++i) c.add_hypervolume_reference(1.1);
   }
@@ -406,7 +417,8 @@ v1::Problem parse_problem_name(std::string_view name) {
   std::transform(lower.begin(), lower.end(), lower.begin(),
                  [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
   const auto it = problem_names().find(lower);
-  if (it == problem_names().end()) fail("problem", "\"" + std::string(name) + "\"", joined_problem_names());
+  if (it == problem_names().end())
+    fail("problem", "\"" + std::string(name) + "\"", joined_problem_names());
   return it->second;
 }
 
@@ -416,11 +428,15 @@ std::vector<v1::Objective> parse_objective_list(std::string_view list) {
   while (start <= list.size()) {
     const std::size_t comma = std::min(list.find(',', start), list.size());
     const std::string_view item = list.substr(start, comma - start);
-    if (item == "distance") objectives.push_back(v1::DISTANCE);
-    else if (item == "effort") objectives.push_back(v1::EFFORT);
-    else if (item == "joint_load") objectives.push_back(v1::JOINT_LOAD);
-    else fail("objectives", "\"" + std::string(list) + "\" (item \"" + std::string(item) + "\")",
-              "a comma-separated list of distance, effort, joint_load");
+    if (item == "distance")
+      objectives.push_back(v1::DISTANCE);
+    else if (item == "effort")
+      objectives.push_back(v1::EFFORT);
+    else if (item == "joint_load")
+      objectives.push_back(v1::JOINT_LOAD);
+    else
+      fail("objectives", "\"" + std::string(list) + "\" (item \"" + std::string(item) + "\")",
+           "a comma-separated list of distance, effort, joint_load");
     start = comma + 1;
   }
   return objectives;

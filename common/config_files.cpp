@@ -8,7 +8,8 @@ namespace {
 
 std::string read_config_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw ConfigError("--config " + path + ": cannot be read (no such file, or no permission)");
+  if (!in)
+    throw ConfigError("--config " + path + ": cannot be read (no such file, or no permission)");
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();

@@ -24,8 +24,8 @@ inline constexpr std::size_t kMaxFrameBytes = 4 * 1024 * 1024;
 
 struct DecodedEnvelope {
   std::optional<v1::Envelope> envelope;  // set on success
-  std::string error;                      // why not, otherwise
-  bool wrong_version = false;             // it parsed, but speaks another protocol version
+  std::string error;                     // why not, otherwise
+  bool wrong_version = false;            // it parsed, but speaks another protocol version
 };
 
 DecodedEnvelope decode_envelope(std::string_view bytes);

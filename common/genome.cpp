@@ -15,8 +15,9 @@ std::string pack_bits(const Bits& bits) {
 Bits unpack_bits(std::string_view packed, std::size_t n_bits) {
   const std::size_t want = (n_bits + 7) / 8;
   if (packed.size() != want) {
-    throw std::invalid_argument("genome has " + std::to_string(packed.size()) + " bytes, expected " +
-                                std::to_string(want) + " for " + std::to_string(n_bits) + " bits");
+    throw std::invalid_argument("genome has " + std::to_string(packed.size()) +
+                                " bytes, expected " + std::to_string(want) + " for " +
+                                std::to_string(n_bits) + " bits");
   }
   Bits bits(n_bits);
   for (std::size_t i = 0; i < n_bits; ++i) {
@@ -38,8 +39,8 @@ std::vector<double> decode_unit_genes(const Bits& bits, const GenomeLayout& layo
                                 ", allowed 1 to 32");
   }
   if (bits.size() != layout.total_bits()) {
-    throw std::invalid_argument("genome has " + std::to_string(bits.size()) + " bits, layout needs " +
-                                std::to_string(layout.total_bits()));
+    throw std::invalid_argument("genome has " + std::to_string(bits.size()) +
+                                " bits, layout needs " + std::to_string(layout.total_bits()));
   }
   const double full_scale = static_cast<double>((std::uint64_t{1} << layout.bits_per_gene) - 1);
   std::vector<double> values(layout.genes);

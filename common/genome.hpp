@@ -19,8 +19,8 @@ namespace longjump {
 using Bits = std::vector<std::uint8_t>;
 
 struct GenomeLayout {
-  std::size_t genes = 0;          // number of decision variables
-  unsigned bits_per_gene = 0;     // 1 ... 32
+  std::size_t genes = 0;       // number of decision variables
+  unsigned bits_per_gene = 0;  // 1 ... 32
   std::size_t total_bits() const { return genes * bits_per_gene; }
   std::size_t packed_bytes() const { return (total_bits() + 7) / 8; }
 };

@@ -7,11 +7,15 @@ std::size_t benchmark_variable_count(v1::Problem p) {
   switch (p) {
     case v1::ZDT1:
     case v1::ZDT2:
-    case v1::ZDT3: return 30;
+    case v1::ZDT3:
+      return 30;
     case v1::ZDT4:
-    case v1::ZDT6: return 10;
-    case v1::DTLZ2: return 12;
-    default: return 0;
+    case v1::ZDT6:
+      return 10;
+    case v1::DTLZ2:
+      return 12;
+    default:
+      return 0;
   }
 }
 
@@ -38,7 +42,8 @@ ProblemInfo problem_info(const RunConfig& effective) {
           info.objective_columns.emplace_back("joint_load_N");
           info.maximise.push_back(false);
           break;
-        default: break;
+        default:
+          break;
       }
     }
     return info;

@@ -13,9 +13,9 @@
 namespace longjump {
 
 struct ProblemInfo {
-  GenomeLayout layout;                          // genes x bits_per_gene
-  std::vector<std::string> objective_columns;   // archive.csv column names, in result order
-  std::vector<bool> maximise;                   // per objective: SPEA2 sees -value when true
+  GenomeLayout layout;                         // genes x bits_per_gene
+  std::vector<std::string> objective_columns;  // archive.csv column names, in result order
+  std::vector<bool> maximise;                  // per objective: SPEA2 sees -value when true
 };
 
 ProblemInfo problem_info(const RunConfig& effective);

@@ -22,8 +22,8 @@ constexpr std::string_view kSuffix = ".ckpt";
 std::array<unsigned char, 32> digest_of(std::string_view payload) {
   std::array<unsigned char, 32> digest{};
   crypto_generichash(digest.data(), digest.size(),
-                     reinterpret_cast<const unsigned char*>(payload.data()), payload.size(), nullptr,
-                     0);
+                     reinterpret_cast<const unsigned char*>(payload.data()), payload.size(),
+                     nullptr, 0);
   return digest;
 }
 
@@ -69,10 +69,12 @@ v1::Checkpoint decode_checkpoint(std::string_view bytes) {
     throw CheckpointError("truncated: " + std::to_string(bytes.size()) +
                           " bytes, shorter than the 48-byte header");
   }
-  if (bytes.substr(0, kMagic.size()) != kMagic) throw CheckpointError("not a longjump checkpoint (bad magic)");
+  if (bytes.substr(0, kMagic.size()) != kMagic)
+    throw CheckpointError("not a longjump checkpoint (bad magic)");
   std::uint64_t length = 0;
   for (int i = 0; i < 8; ++i) {
-    length |= std::uint64_t{static_cast<unsigned char>(bytes[8 + static_cast<std::size_t>(i)])} << (8 * i);
+    length |= std::uint64_t{static_cast<unsigned char>(bytes[8 + static_cast<std::size_t>(i)])}
+              << (8 * i);
   }
   const std::string_view payload = bytes.substr(kHeaderBytes);
   if (payload.size() != length) {

@@ -31,7 +31,8 @@ std::filesystem::path sibling_worker_binary() {
 
 LocalWorkerPool::LocalWorkerPool(std::filesystem::path worker_binary, std::string endpoint,
                                  unsigned count, std::vector<std::string> extra_args)
-    : binary_(std::move(worker_binary)), endpoint_(std::move(endpoint)),
+    : binary_(std::move(worker_binary)),
+      endpoint_(std::move(endpoint)),
       extra_args_(std::move(extra_args)) {
   if (access(binary_.c_str(), X_OK) != 0) {
     throw std::runtime_error("local workers need " + binary_.string() +
@@ -43,7 +44,9 @@ LocalWorkerPool::LocalWorkerPool(std::filesystem::path worker_binary, std::strin
   }
 }
 
-LocalWorkerPool::~LocalWorkerPool() { stop(std::chrono::milliseconds(2000)); }
+LocalWorkerPool::~LocalWorkerPool() {
+  stop(std::chrono::milliseconds(2000));
+}
 
 pid_t LocalWorkerPool::spawn_one() {
   std::vector<std::string> args = {binary_.string(), "--connect", endpoint_};
@@ -64,7 +67,8 @@ pid_t LocalWorkerPool::spawn_one() {
 
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, binary_.c_str(), nullptr, nullptr, argv.data(), envp.data());
-  if (rc != 0) throw std::runtime_error("cannot start " + binary_.string() + ": " + std::strerror(rc));
+  if (rc != 0)
+    throw std::runtime_error("cannot start " + binary_.string() + ": " + std::strerror(rc));
   return pid;
 }
 

@@ -4,6 +4,7 @@
 // Flags override the config file, which overrides the preset. Every flag that sets a config field
 // has the field's name. Bad input is refused before anything runs or is written.
 #include <signal.h>
+#include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
@@ -11,7 +12,6 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
-#include <spdlog/spdlog.h>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -29,7 +29,8 @@ namespace {
 std::uint32_t to_u32(const std::string& field, std::int64_t value) {
   if (value < 0 || value > std::numeric_limits<std::uint32_t>::max()) {
     throw longjump::ConfigError(field + " = " + std::to_string(value) +
-                                " is not allowed (allowed: a whole number from 0 to 4294967295; see --help for the field's range)");
+                                " is not allowed (allowed: a whole number from 0 to 4294967295; "
+                                "see --help for the field's range)");
   }
   return static_cast<std::uint32_t>(value);
 }
@@ -45,11 +46,14 @@ struct ConfigFlags {
   std::map<std::string, CLI::Option*> options;
 
   void add_to(CLI::App& app) {
-    options["problem"] = app.add_option("--problem", problem, "longjump, zdt1, zdt2, zdt3, zdt4, zdt6, dtlz2");
+    options["problem"] =
+        app.add_option("--problem", problem, "longjump, zdt1, zdt2, zdt3, zdt4, zdt6, dtlz2");
     options["objectives"] = app.add_option("--objectives", objectives,
                                            "longjump objectives: distance,effort[,joint_load]");
-    options["population"] = app.add_option("--population", population, "population size (1 to 100000)");
-    options["archive_size"] = app.add_option("--archive-size", archive_size, "archive size (default: population)");
+    options["population"] =
+        app.add_option("--population", population, "population size (1 to 100000)");
+    options["archive_size"] =
+        app.add_option("--archive-size", archive_size, "archive size (default: population)");
     options["generations"] = app.add_option("--generations", generations,
                                             "evaluated populations, the initial one included");
     options["seed"] = app.add_option("--seed", seed, "random seed of the run");
@@ -57,14 +61,18 @@ struct ConfigFlags {
                                                "two-point crossover probability per pair, 0 to 1");
     options["mutation_rate"] = app.add_option("--mutation-rate", mutation_rate,
                                               "bit-flip probability per bit, 0 to 1, or 1/L");
-    options["bits_per_gene"] = app.add_option("--bits-per-gene", bits_per_gene, "bits per control value (1 to 32)");
-    options["benchmark_delay_ms"] = app.add_option("--benchmark-delay-ms", benchmark_delay_ms,
-                                                   "benchmark problems: extra sleep per evaluation, ms");
-    options["density_k"] = app.add_option("--density-k", density_k,
-                                          "SPEA2 density neighbour k; 0 = floor(sqrt(population + archive))");
-    options["hypervolume_reference"] = app.add_option("--hypervolume-reference", hypervolume_reference,
-                                                      "reference point, one value per objective")
-                                           ->delimiter(',');
+    options["bits_per_gene"] =
+        app.add_option("--bits-per-gene", bits_per_gene, "bits per control value (1 to 32)");
+    options["benchmark_delay_ms"] =
+        app.add_option("--benchmark-delay-ms", benchmark_delay_ms,
+                       "benchmark problems: extra sleep per evaluation, ms");
+    options["density_k"] =
+        app.add_option("--density-k", density_k,
+                       "SPEA2 density neighbour k; 0 = floor(sqrt(population + archive))");
+    options["hypervolume_reference"] =
+        app.add_option("--hypervolume-reference", hypervolume_reference,
+                       "reference point, one value per objective")
+            ->delimiter(',');
     options["sand"] = app.add_option("--sand", sand, "sand.mode: floating, full, none");
   }
   bool given(const std::string& field) const { return options.at(field)->count() > 0; }
@@ -82,7 +90,8 @@ struct ConfigFlags {
     if (given("crossover_rate")) c.set_crossover_rate(crossover_rate);
     if (given("mutation_rate")) c.set_mutation_rate(mutation_rate);
     if (given("bits_per_gene")) c.set_bits_per_gene(to_u32("bits_per_gene", bits_per_gene));
-    if (given("benchmark_delay_ms")) c.set_benchmark_delay_ms(to_u32("benchmark_delay_ms", benchmark_delay_ms));
+    if (given("benchmark_delay_ms"))
+      c.set_benchmark_delay_ms(to_u32("benchmark_delay_ms", benchmark_delay_ms));
     if (given("density_k")) c.set_density_k(to_u32("density_k", density_k));
     for (const double v : hypervolume_reference) c.add_hypervolume_reference(v);
     if (given("sand")) c.mutable_sand()->set_mode(longjump::parse_sand_mode(sand));
@@ -110,7 +119,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   app.add_option("--bind", bind,
                  "endpoint to listen on (default tcp://127.0.0.1:* with local workers only)");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")->capture_default_str();
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {

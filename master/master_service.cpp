@@ -24,7 +24,9 @@ SchedulerSettings scheduler_settings(const v1::ServiceConfig& s) {
 
 // Log the first few drops in full, then only every thousandth: a flood of garbage must not
 // become a flood of log lines.
-bool worth_logging(std::uint64_t count) { return count <= 10 || count % 1000 == 0; }
+bool worth_logging(std::uint64_t count) {
+  return count <= 10 || count % 1000 == 0;
+}
 
 }  // namespace
 
@@ -59,8 +61,8 @@ void MasterService::send(const std::string& peer, const v1::Envelope& envelope) 
 void MasterService::drop(const std::string& peer, const std::string& why) {
   ++stats_.dropped_frames;
   if (worth_logging(stats_.dropped_frames)) {
-    spdlog::warn("dropped frame #{} from peer {}: {}", stats_.dropped_frames, to_hex(peer).substr(0, 32),
-                 why);
+    spdlog::warn("dropped frame #{} from peer {}: {}", stats_.dropped_frames,
+                 to_hex(peer).substr(0, 32), why);
   }
 }
 
@@ -104,7 +106,8 @@ void MasterService::handle_frame(const std::string& peer, std::string_view bytes
     return;
   }
   switch (envelope.body_case()) {
-    case v1::Envelope::kHeartbeat: return;
+    case v1::Envelope::kHeartbeat:
+      return;
     case v1::Envelope::kConfigRequest: {
       const auto it = configs_.find(envelope.config_request().config_hash());
       if (it == configs_.end()) {
@@ -173,7 +176,8 @@ void MasterService::poll_once(std::chrono::milliseconds max_wait) {
   const auto deadline = scheduler_.next_deadline();
   auto wait = max_wait;
   if (deadline != SteadyTime::max()) {
-    const auto until = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    const auto until =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
     wait = std::clamp(until + std::chrono::milliseconds(1), std::chrono::milliseconds(0), max_wait);
   }
   std::array<zmq::pollitem_t, 1> items = {zmq::pollitem_t{router_.handle(), 0, ZMQ_POLLIN, 0}};
@@ -209,7 +213,8 @@ void MasterService::poll_once(std::chrono::milliseconds max_wait) {
   housekeeping();
 }
 
-BatchOutcome MasterService::evaluate(const std::string& hash, const std::vector<std::string>& genomes,
+BatchOutcome MasterService::evaluate(const std::string& hash,
+                                     const std::vector<std::string>& genomes,
                                      std::size_t expected_objectives, const BatchHooks& hooks) {
   BatchOutcome outcome;
   outcome.results.resize(genomes.size());

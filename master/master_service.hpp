@@ -17,21 +17,21 @@
 #include <zmq.hpp>
 
 #include "common/config.hpp"
-#include "master/scheduler.hpp"
 #include "longjump/v1/wire.pb.h"
+#include "master/scheduler.hpp"
 
 namespace longjump {
 
 struct MasterServiceStats {
-  std::uint64_t dropped_frames = 0;     // malformed, oversized, unknown peer, out of protocol
+  std::uint64_t dropped_frames = 0;  // malformed, oversized, unknown peer, out of protocol
   std::uint64_t rejected_workers = 0;
-  std::uint64_t results = 0;            // results accepted
+  std::uint64_t results = 0;  // results accepted
 };
 
 struct BatchHooks {
-  std::function<bool()> should_stop;                 // polled; true interrupts the batch
-  std::function<void()> tick;                        // called every loop turn (supervision)
-  std::function<void(std::size_t done)> on_result;   // after each accepted result
+  std::function<bool()> should_stop;                // polled; true interrupts the batch
+  std::function<void()> tick;                       // called every loop turn (supervision)
+  std::function<void(std::size_t done)> on_result;  // after each accepted result
 };
 
 struct BatchOutcome {

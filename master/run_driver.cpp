@@ -113,28 +113,29 @@ class Run {
         store_.write(to_checkpoint(config_, hash_, state_));
         service.shutdown_workers("master interrupted");
         if (pool) pool->stop(std::chrono::milliseconds(3000));
-        std::printf("interrupted after %u of %u generations; %zu results of generation %u kept.\n"
-                    "resume with: longjump-master --out %s --resume\n",
-                    state_.completed, config_.generations(), state_.in_progress.size(),
-                    state_.completed + 1, options_.out_dir.c_str());
+        std::printf(
+            "interrupted after %u of %u generations; %zu results of generation %u kept.\n"
+            "resume with: longjump-master --out %s --resume\n",
+            state_.completed, config_.generations(), state_.in_progress.size(),
+            state_.completed + 1, options_.out_dir.c_str());
         std::fflush(stdout);
         return 0;
       }
     }
     write_outputs(options_.out_dir, info_, state_.archive, state_.history);
     const auto& counters = service.scheduler_counters();
-    spdlog::info("service: {} frames dropped, {} workers rejected, {} workers joined, {} lost, {} "
-                 "tasks re-dispatched, {} late results",
-                 service.stats().dropped_frames, service.stats().rejected_workers,
-                 counters.workers_joined, counters.workers_lost, counters.redispatched,
-                 counters.late_results);
+    spdlog::info(
+        "service: {} frames dropped, {} workers rejected, {} workers joined, {} lost, {} "
+        "tasks re-dispatched, {} late results",
+        service.stats().dropped_frames, service.stats().rejected_workers, counters.workers_joined,
+        counters.workers_lost, counters.redispatched, counters.late_results);
     service.shutdown_workers("run complete");
     if (pool) pool->stop(std::chrono::milliseconds(3000));
-    std::printf("done: %u generations, %llu evaluations.\nresults: %s\n  archive: %s\n  history: %s\n",
-                config_.generations(),
-                static_cast<unsigned long long>(state_.history.back().evaluations()),
-                options_.out_dir.c_str(), (options_.out_dir / "archive.csv").c_str(),
-                (options_.out_dir / "history.csv").c_str());
+    std::printf(
+        "done: %u generations, %llu evaluations.\nresults: %s\n  archive: %s\n  history: %s\n",
+        config_.generations(), static_cast<unsigned long long>(state_.history.back().evaluations()),
+        options_.out_dir.c_str(), (options_.out_dir / "archive.csv").c_str(),
+        (options_.out_dir / "history.csv").c_str());
     std::fflush(stdout);
     return 0;
   }
@@ -150,10 +151,11 @@ class Run {
       for (const auto& w : loaded->warnings) spdlog::warn("skipped corrupt checkpoint {}", w);
       const std::string differences = result_differences(loaded->checkpoint.config(), config_);
       if (!differences.empty()) {
-        throw RunError("--resume: the config differs from the checkpointed run in fields that "
-                       "change results:\n" + differences +
-                       "use the same config (see " + (options_.out_dir / "config.textproto").string() +
-                       ") or another --out");
+        throw RunError(
+            "--resume: the config differs from the checkpointed run in fields that "
+            "change results:\n" +
+            differences + "use the same config (see " +
+            (options_.out_dir / "config.textproto").string() + ") or another --out");
       }
       if (loaded->checkpoint.completed_generations() > config_.generations()) {
         throw RunError("--resume: generations = " + std::to_string(config_.generations()) +
@@ -225,7 +227,9 @@ class Run {
 
     BatchHooks hooks;
     hooks.should_stop = [&] { return options_.stop != nullptr && options_.stop->load(); };
-    hooks.tick = [&] { if (pool) pool->supervise(); };
+    hooks.tick = [&] {
+      if (pool) pool->supervise();
+    };
     const BatchOutcome outcome =
         service.evaluate(hash_, to_dispatch, info_.objective_columns.size(), hooks);
     for (std::size_t j = 0; j < to_dispatch.size(); ++j) {
@@ -264,14 +268,16 @@ class Run {
     pool.insert(pool.end(), state_.archive.begin(), state_.archive.end());
     std::vector<spea2::Candidate> candidates;
     for (const auto& e : pool) {
-      candidates.push_back({to_minimised(info_, {e.objectives().begin(), e.objectives().end()}),
-                            e.valid()});
+      candidates.push_back(
+          {to_minimised(info_, {e.objectives().begin(), e.objectives().end()}), e.valid()});
     }
     const std::size_t k =
-        config_.density_k() != 0 ? config_.density_k()
-                                 : spea2::default_density_k(config_.population(), config_.archive_size());
+        config_.density_k() != 0
+            ? config_.density_k()
+            : spea2::default_density_k(config_.population(), config_.archive_size());
     const auto fitness = spea2::assign_fitness(candidates, k);
-    const auto selected = spea2::environmental_selection(candidates, fitness, config_.archive_size());
+    const auto selected =
+        spea2::environmental_selection(candidates, fitness, config_.archive_size());
     std::vector<v1::Evaluation> archive;
     for (const std::size_t i : selected) {
       archive.push_back(pool[i]);
@@ -288,8 +294,8 @@ class Run {
         front.push_back(to_minimised(info_, {m.objectives().begin(), m.objectives().end()}));
       }
     }
-    return spea2::hypervolume(front, {config_.hypervolume_reference().begin(),
-                                      config_.hypervolume_reference().end()});
+    return spea2::hypervolume(
+        front, {config_.hypervolume_reference().begin(), config_.hypervolume_reference().end()});
   }
 
   void record_history(std::uint64_t evaluations, std::uint64_t hits, std::uint64_t failures,
@@ -308,17 +314,19 @@ class Run {
 
   void print_progress(const MasterService& service, std::size_t evaluations,
                       Clock::time_point generation_start, double elapsed_s) const {
-    const double generation_s = std::chrono::duration<double>(Clock::now() - generation_start).count();
+    const double generation_s =
+        std::chrono::duration<double>(Clock::now() - generation_start).count();
     const auto& row = state_.history.back();
     const double per_generation = elapsed_s / static_cast<double>(state_.completed);
-    const double eta = per_generation * static_cast<double>(config_.generations() - state_.completed);
-    std::printf("generation %u/%u  evaluations %llu  %.3g eval/s  workers %zu  failed %llu  "
-                "hypervolume %.6f  ETA %s\n",
-                state_.completed, config_.generations(),
-                static_cast<unsigned long long>(row.evaluations()),
-                generation_s > 0 ? static_cast<double>(evaluations) / generation_s : 0.0,
-                service.worker_count(), static_cast<unsigned long long>(row.failed()),
-                row.hypervolume(), format_duration(eta).c_str());
+    const double eta =
+        per_generation * static_cast<double>(config_.generations() - state_.completed);
+    std::printf(
+        "generation %u/%u  evaluations %llu  %.3g eval/s  workers %zu  failed %llu  "
+        "hypervolume %.6f  ETA %s\n",
+        state_.completed, config_.generations(), static_cast<unsigned long long>(row.evaluations()),
+        generation_s > 0 ? static_cast<double>(evaluations) / generation_s : 0.0,
+        service.worker_count(), static_cast<unsigned long long>(row.failed()), row.hypervolume(),
+        format_duration(eta).c_str());
     std::fflush(stdout);
   }
 

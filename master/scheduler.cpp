@@ -70,8 +70,8 @@ std::size_t Scheduler::total_slots() const {
 
 std::vector<Dispatch> Scheduler::dispatch(SteadyTime now) {
   std::vector<Dispatch> out;
-  const auto lease = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      settings_.task_lease);
+  const auto lease =
+      std::chrono::duration_cast<std::chrono::steady_clock::duration>(settings_.task_lease);
   while (!queue_.empty()) {
     const std::uint64_t task_id = queue_.front();
     const auto task_it = outstanding_.find(task_id);
@@ -150,8 +150,8 @@ std::vector<PeerId> Scheduler::heartbeats_due(SteadyTime now) {
 SteadyTime Scheduler::next_deadline() const {
   SteadyTime next = SteadyTime::max();
   for (const auto& [_, w] : workers_) {
-    next = std::min({next, w.last_heartbeat_sent + interval(),
-                     w.last_heard + interval() * settings_.liveness});
+    next = std::min(
+        {next, w.last_heartbeat_sent + interval(), w.last_heard + interval() * settings_.liveness});
   }
   for (const auto& [_, t] : outstanding_) {
     if (t.peer) next = std::min(next, t.lease_end);

@@ -40,8 +40,8 @@ struct Dispatch {
 };
 
 struct SchedulerCounters {
-  std::uint64_t redispatched = 0;     // attempts beyond the first
-  std::uint64_t late_results = 0;     // results for tasks already done, or unknown
+  std::uint64_t redispatched = 0;  // attempts beyond the first
+  std::uint64_t late_results = 0;  // results for tasks already done, or unknown
   std::uint64_t workers_joined = 0;
   std::uint64_t workers_lost = 0;
 };

@@ -64,7 +64,8 @@ class LongjumpEvaluator final : public Evaluator {
           sim::controls_from_genes(model_, decode_unit_genes(bits, layout_));
       double distance = 0, effort = 0, load = 0;
       if (sand_) {
-        const sim::LandingOutcome landing = sim::simulate_landing(model_, *sand_, controls, nullptr);
+        const sim::LandingOutcome landing =
+            sim::simulate_landing(model_, *sand_, controls, nullptr);
         out.counters.set_steps(landing.steps);
         out.counters.set_particle_steps(landing.particle_steps);
         out.counters.set_contacts(landing.contacts);

@@ -1,7 +1,9 @@
 // longjump-worker: a stateless evaluation process (DESIGN.md §2).
 //   longjump-worker --connect ENDPOINT [--slots N]
-//   longjump-worker simulate [--config F] [--preset P] (--genome HEX | --zero | --constant A) --out D
+//   longjump-worker simulate [--config F] [--preset P] (--genome HEX | --zero | --constant A) --out
+//   D
 #include <signal.h>
+#include <spdlog/spdlog.h>
 #include <sys/prctl.h>
 #include <unistd.h>
 
@@ -9,7 +11,6 @@
 #include <atomic>
 #include <cstdlib>
 #include <iostream>
-#include <spdlog/spdlog.h>
 #include <string>
 #include <thread>
 #include <zmq.hpp>
@@ -51,7 +52,8 @@ int main(int argc, char** argv) {
   simulate->add_option("--config", sim.config.config_path, "config file (protobuf text format)");
   simulate->add_option("--preset", sim.config.preset, "preset to start from (default paper-case1)");
   auto* sand_option = simulate->add_option("--sand", sand, "sand.mode: floating, full, none");
-  simulate->add_option("--genome", sim.genome_hex_file, "file holding the genome in hex (archive.csv's genome)");
+  simulate->add_option("--genome", sim.genome_hex_file,
+                       "file holding the genome in hex (archive.csv's genome)");
   simulate->add_flag("--zero", sim.zero, "every muscle activation zero");
   auto* constant_option =
       simulate->add_option("--constant", constant, "every muscle activation at A (0 to 1)");
@@ -66,7 +68,8 @@ int main(int argc, char** argv) {
   }
   if (simulate->parsed()) {
     try {
-      if (sand_option->count() > 0) sim.config.flags.mutable_sand()->set_mode(longjump::parse_sand_mode(sand));
+      if (sand_option->count() > 0)
+        sim.config.flags.mutable_sand()->set_mode(longjump::parse_sand_mode(sand));
       if (constant_option->count() > 0) sim.constant = constant;
       return longjump::run_simulate(sim);
     } catch (const std::exception& e) {
@@ -86,8 +89,9 @@ int main(int argc, char** argv) {
     probe.set(zmq::sockopt::linger, 0);
     probe.connect(options.connect_endpoint);
   } catch (const zmq::error_t& e) {
-    std::cerr << "longjump-worker: error: --connect " << options.connect_endpoint << ": " << e.what()
-              << " (allowed: an endpoint such as tcp://master-host:5555 or ipc:///tmp/longjump.sock)\n";
+    std::cerr
+        << "longjump-worker: error: --connect " << options.connect_endpoint << ": " << e.what()
+        << " (allowed: an endpoint such as tcp://master-host:5555 or ipc:///tmp/longjump.sock)\n";
     return 2;
   }
   const std::atomic<bool>& stop = longjump::install_stop_signals();

@@ -24,7 +24,8 @@ sim::Controls controls_for(const SimulateOptions& options, const RunConfig& effe
                            const sim::BodyModel& model) {
   const int chosen = (options.zero ? 1 : 0) + (options.constant ? 1 : 0) +
                      (options.genome_hex_file.empty() ? 0 : 1);
-  if (chosen != 1) throw ConfigError("simulate needs exactly one of --genome HEXFILE, --zero, --constant A");
+  if (chosen != 1)
+    throw ConfigError("simulate needs exactly one of --genome HEXFILE, --zero, --constant A");
   if (options.zero) return sim::constant_controls(model, 0.0);
   if (options.constant) {
     if (!(*options.constant >= 0.0 && *options.constant <= 1.0)) {
@@ -97,7 +98,8 @@ void write_sand_frame(const std::filesystem::path& path, const sim::SandSnapshot
   file << "# t_s = " << s.t_s << "\nx_m,y_m,radius_m,vx_mps,vy_mps\n";
   file.precision(9);
   for (std::size_t i = 0; i < s.x.size(); ++i) {
-    file << s.x[i] << ',' << s.y[i] << ',' << s.radius[i] << ',' << s.vx[i] << ',' << s.vy[i] << '\n';
+    file << s.x[i] << ',' << s.y[i] << ',' << s.radius[i] << ',' << s.vx[i] << ',' << s.vy[i]
+         << '\n';
   }
 }
 
@@ -128,16 +130,37 @@ int run_simulate(const SimulateOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (effective.sand().mode() == v1::NONE) {
     const sim::FlightOutcome f = sim::simulate_flight(model, controls, {true, &trace.body});
-    r = {f.ok, f.error, f.touched_down, f.first_contact_time_s, f.first_contact_x_m, f.distance_m,
-         f.effort, f.peak_joint_load_N, f.max_joint_separation_m, f.steps, 0, 0};
+    r = {f.ok,
+         f.error,
+         f.touched_down,
+         f.first_contact_time_s,
+         f.first_contact_x_m,
+         f.distance_m,
+         f.effort,
+         f.peak_joint_load_N,
+         f.max_joint_separation_m,
+         f.steps,
+         0,
+         0};
   } else {
     const sim::SandModel sand = sim::build_sand_model(effective);
     trace.frame_interval_s = effective.simulation().sand_frame_interval_s();
     const sim::LandingOutcome l = sim::simulate_landing(model, sand, controls, &trace);
-    r = {l.ok, l.error, l.touched_sand, l.first_contact_time_s, l.first_contact_x_m, l.distance_m,
-         l.effort, l.peak_joint_load_N, l.max_joint_separation_m, l.steps, l.particle_steps, l.contacts};
+    r = {l.ok,
+         l.error,
+         l.touched_sand,
+         l.first_contact_time_s,
+         l.first_contact_x_m,
+         l.distance_m,
+         l.effort,
+         l.peak_joint_load_N,
+         l.max_joint_separation_m,
+         l.steps,
+         l.particle_steps,
+         l.contacts};
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::filesystem::create_directories(options.out_dir);
   write_sto(options.out_dir / "motion.sto", motion_table(model, trace.body));
@@ -163,23 +186,28 @@ int run_simulate(const SimulateOptions& options) {
   const ProblemInfo info = problem_info(effective);
   for (int i = 0; i < effective.objectives_size(); ++i) {
     const int o = effective.objectives(i);
-    objectives[info.objective_columns[static_cast<std::size_t>(i)]] =
-        o == v1::DISTANCE ? r.distance_m : o == v1::EFFORT ? r.effort : r.load_N;
+    objectives[info.objective_columns[static_cast<std::size_t>(i)]] = o == v1::DISTANCE
+                                                                          ? r.distance_m
+                                                                      : o == v1::EFFORT ? r.effort
+                                                                                        : r.load_N;
   }
   j["objectives"] = objectives;
   j["first_contact"] = {{"touched_down", r.touched}, {"time_s", r.time_s}, {"x_m", r.x_m}};
   j["landing_mark_x_m"] = r.distance_m;
   j["max_joint_separation_m"] = r.separation_m;
-  j["counters"] = {{"steps", r.steps}, {"particle_steps", r.particle_steps},
-                   {"contacts", r.contacts}, {"wall_s", wall_s}};
+  j["counters"] = {{"steps", r.steps},
+                   {"particle_steps", r.particle_steps},
+                   {"contacts", r.contacts},
+                   {"wall_s", wall_s}};
   std::ofstream(options.out_dir / "objectives.json") << j.dump(2) << "\n";
 
-  std::printf("%s: first contact at t = %.4f s, x = %.4f m; distance %.4f m; effort %.6g; "
-              "%llu steps in %.3f s\nresults: %s (motion.sto, activations.sto, joint_forces.sto, "
-              "objectives.json%s)\n",
-              r.ok ? "OK" : ("FAILED (" + r.error + ")").c_str(), r.time_s, r.x_m, r.distance_m,
-              r.effort, static_cast<unsigned long long>(r.steps), wall_s, options.out_dir.c_str(),
-              trace.frames.empty() ? "" : ", sand/");
+  std::printf(
+      "%s: first contact at t = %.4f s, x = %.4f m; distance %.4f m; effort %.6g; "
+      "%llu steps in %.3f s\nresults: %s (motion.sto, activations.sto, joint_forces.sto, "
+      "objectives.json%s)\n",
+      r.ok ? "OK" : ("FAILED (" + r.error + ")").c_str(), r.time_s, r.x_m, r.distance_m, r.effort,
+      static_cast<unsigned long long>(r.steps), wall_s, options.out_dir.c_str(),
+      trace.frames.empty() ? "" : ", sand/");
   return r.ok ? 0 : 1;
 }
 

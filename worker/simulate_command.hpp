@@ -14,10 +14,10 @@ namespace longjump {
 
 struct SimulateOptions {
   ConfigSources config;
-  std::string genome_hex_file;       // --genome
-  bool zero = false;                 // --zero
-  std::optional<double> constant;    // --constant A
-  std::filesystem::path out_dir;     // --out
+  std::string genome_hex_file;     // --genome
+  bool zero = false;               // --zero
+  std::optional<double> constant;  // --constant A
+  std::filesystem::path out_dir;   // --out
 };
 
 /// Runs and writes the files; returns the exit code (0 OK, 1 the simulation FAILED). Throws

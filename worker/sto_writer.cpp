@@ -9,7 +9,8 @@ namespace {
 
 void append_number(std::string& out, double v) {
   char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, 10);
+  const auto [end, ec] =
+      std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, 10);
   out.append(buffer, ec == std::errc() ? end : buffer);
 }
 

@@ -12,11 +12,11 @@
 namespace longjump {
 
 struct StoTable {
-  std::string name;                         // first header line
-  bool in_degrees = false;                  // angles in degrees
-  std::vector<std::string> labels;          // without `time`
+  std::string name;                 // first header line
+  bool in_degrees = false;          // angles in degrees
+  std::vector<std::string> labels;  // without `time`
   std::vector<double> time_s;
-  std::vector<std::vector<double>> rows;    // rows[i].size() == labels.size()
+  std::vector<std::vector<double>> rows;  // rows[i].size() == labels.size()
 };
 
 std::string format_sto(const StoTable& table);

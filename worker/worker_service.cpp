@@ -44,14 +44,17 @@ class WorkerSession {
       const SessionEnd end = connect_and_serve();
       switch (end) {
         case SessionEnd::kStopped:
-        case SessionEnd::kShutdown: return 0;
-        case SessionEnd::kRejected: return 1;
-        case SessionEnd::kMasterLost: break;
+        case SessionEnd::kShutdown:
+          return 0;
+        case SessionEnd::kRejected:
+          return 1;
+        case SessionEnd::kMasterLost:
+          break;
       }
       if (welcomed_once_) backoff = options_.backoff_initial;
       welcomed_once_ = false;
-      spdlog::warn("master at {} not answering; reconnecting in {:.0f} s", options_.connect_endpoint,
-                   Seconds(backoff).count());
+      spdlog::warn("master at {} not answering; reconnecting in {:.0f} s",
+                   options_.connect_endpoint, Seconds(backoff).count());
       if (!sleep_unless_stopped(backoff)) {
         finish_after_stop(nullptr);
         return 0;
@@ -84,7 +87,8 @@ class WorkerSession {
       ++stats_.tasks_done;
     }
     if (dealer == nullptr) return;
-    for (const auto& bytes : held_results_) dealer->send(zmq::buffer(bytes), zmq::send_flags::dontwait);
+    for (const auto& bytes : held_results_)
+      dealer->send(zmq::buffer(bytes), zmq::send_flags::dontwait);
     held_results_.clear();
   }
 
@@ -115,7 +119,8 @@ class WorkerSession {
       const auto now = Clock::now();
       if (now - last_heard > interval * liveness) {
         const std::size_t dropped = pool_->drop_queued();
-        if (dropped > 0) spdlog::info("dropped {} queued tasks; the master re-dispatches them", dropped);
+        if (dropped > 0)
+          spdlog::info("dropped {} queued tasks; the master re-dispatches them", dropped);
         return SessionEnd::kMasterLost;
       }
       if (welcomed && now >= next_heartbeat) {
@@ -124,12 +129,12 @@ class WorkerSession {
         send(dealer, heartbeat);
         next_heartbeat = now + std::chrono::duration_cast<Clock::duration>(interval);
       }
-      const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(std::min<Clock::duration>(
-          std::chrono::duration_cast<Clock::duration>(next_heartbeat - Clock::now()),
-          std::chrono::milliseconds(100)));
-      std::array<zmq::pollitem_t, 2> items = {
-          zmq::pollitem_t{dealer.handle(), 0, ZMQ_POLLIN, 0},
-          zmq::pollitem_t{results_.handle(), 0, ZMQ_POLLIN, 0}};
+      const auto wait =
+          std::chrono::duration_cast<std::chrono::milliseconds>(std::min<Clock::duration>(
+              std::chrono::duration_cast<Clock::duration>(next_heartbeat - Clock::now()),
+              std::chrono::milliseconds(100)));
+      std::array<zmq::pollitem_t, 2> items = {zmq::pollitem_t{dealer.handle(), 0, ZMQ_POLLIN, 0},
+                                              zmq::pollitem_t{results_.handle(), 0, ZMQ_POLLIN, 0}};
       try {
         zmq::poll(items.data(), items.size(), std::max(wait, std::chrono::milliseconds(0)));
       } catch (const zmq::error_t& e) {
@@ -177,9 +182,14 @@ class WorkerSession {
           case v1::Envelope::kReject:
             spdlog::error("master rejected this worker: {}", envelope.reject().reason());
             return SessionEnd::kRejected;
-          case v1::Envelope::kHeartbeat: break;
-          case v1::Envelope::kTask: on_task(dealer, envelope.task()); break;
-          case v1::Envelope::kConfigReply: on_config_reply(envelope.config_reply()); break;
+          case v1::Envelope::kHeartbeat:
+            break;
+          case v1::Envelope::kTask:
+            on_task(dealer, envelope.task());
+            break;
+          case v1::Envelope::kConfigReply:
+            on_config_reply(envelope.config_reply());
+            break;
           case v1::Envelope::kShutdown:
             spdlog::info("master shut the run down: {}", envelope.shutdown().reason());
             return SessionEnd::kShutdown;
@@ -212,7 +222,8 @@ class WorkerSession {
     try {
       const RunConfig effective = make_effective(reply.config());
       if (config_hash(effective) != hash) {
-        spdlog::error("the master's config does not match its hash {}; its tasks stay unanswered", hash);
+        spdlog::error("the master's config does not match its hash {}; its tasks stay unanswered",
+                      hash);
         return;
       }
       // Building an evaluator can take seconds (the long jump settles its sand bed): do it off

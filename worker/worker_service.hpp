@@ -21,10 +21,10 @@
 namespace longjump {
 
 struct WorkerOptions {
-  std::string connect_endpoint;                          // e.g. tcp://127.0.0.1:5555
-  std::size_t slots = 1;                                 // concurrent evaluations
-  std::chrono::milliseconds backoff_initial{1000};       // first reconnect delay
-  std::chrono::milliseconds backoff_max{32000};          // reconnect delay cap
+  std::string connect_endpoint;                     // e.g. tcp://127.0.0.1:5555
+  std::size_t slots = 1;                            // concurrent evaluations
+  std::chrono::milliseconds backoff_initial{1000};  // first reconnect delay
+  std::chrono::milliseconds backoff_max{32000};     // reconnect delay cap
 };
 
 struct WorkerStats {

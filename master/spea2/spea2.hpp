@@ -80,8 +80,8 @@ std::vector<std::size_t> truncate(const std::vector<Objectives>& points, std::si
 
 /// GA settings needed to make offspring.
 struct VariationSettings {
-  double crossover_rate = 1.0;     // probability that a pair is recombined, [0, 1]
-  double mutation_rate = 0.02;     // per-bit flip probability, [0, 1]
+  double crossover_rate = 1.0;  // probability that a pair is recombined, [0, 1]
+  double mutation_rate = 0.02;  // per-bit flip probability, [0, 1]
 };
 
 /// Binary tournament with replacement on the archive: `count` picks, each the fitter (lower F) of
@@ -111,9 +111,8 @@ void bit_flip_mutation(Bits& bits, double rate, Rng& rng);
 /// Throws std::invalid_argument when a rate is not in [0, 1], the genomes and fitness differ in
 /// count, the archive genomes differ in length, or population > 0 with an empty archive.
 std::vector<Bits> make_offspring(const std::vector<Bits>& archive_genomes,
-                                 const std::vector<double>& archive_fitness,
-                                 std::size_t population, const VariationSettings& settings,
-                                 Rng& rng);
+                                 const std::vector<double>& archive_fitness, std::size_t population,
+                                 const VariationSettings& settings, Rng& rng);
 
 /// `count` uniformly random genomes of `n_bits` bits: one rng.next_u64() per bit, genome by genome,
 /// first bit first; the bit is the draw's top bit.

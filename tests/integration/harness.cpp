@@ -10,8 +10,12 @@
 
 namespace longjump::it {
 
-fs::path master_binary() { return fs::path(LONGJUMP_BIN_DIR) / "longjump-master"; }
-fs::path worker_binary() { return fs::path(LONGJUMP_BIN_DIR) / "longjump-worker"; }
+fs::path master_binary() {
+  return fs::path(LONGJUMP_BIN_DIR) / "longjump-master";
+}
+fs::path worker_binary() {
+  return fs::path(LONGJUMP_BIN_DIR) / "longjump-worker";
+}
 
 std::vector<std::string> RunSpec::args(const fs::path& out) const {
   std::vector<std::string> a = {"--preset",        "zdt1",
@@ -31,7 +35,8 @@ std::vector<std::string> RunSpec::args(const fs::path& out) const {
 unsigned last_generation(const std::string& stdout_text) {
   static const std::regex line(R"((?:^|\n)generation (\d+)/\d+)");
   unsigned last = 0;
-  for (std::sregex_iterator it(stdout_text.begin(), stdout_text.end(), line), end; it != end; ++it) {
+  for (std::sregex_iterator it(stdout_text.begin(), stdout_text.end(), line), end; it != end;
+       ++it) {
     last = static_cast<unsigned>(std::stoul((*it)[1].str()));
   }
   return last;
@@ -124,7 +129,8 @@ std::unique_ptr<Process> IntegrationTest::start_and_signal(const std::string& na
 
 void IntegrationTest::expect_same_results(const fs::path& expected, const fs::path& actual) {
   const std::string want_archive = read_file(expected / "archive.csv");
-  ASSERT_FALSE(want_archive.empty()) << expected / "archive.csv" << " is missing or empty";
+  ASSERT_FALSE(want_archive.empty()) << expected / "archive.csv"
+                                     << " is missing or empty";
   EXPECT_EQ(read_file(actual / "archive.csv"), want_archive)
       << "archive.csv of " << actual << " differs from " << expected;
   const std::string want_history = without_last_column(read_file(expected / "history.csv"));

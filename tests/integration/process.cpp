@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <spawn.h>
@@ -9,8 +10,6 @@
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <cerrno>
 #include <cstring>
@@ -38,22 +37,28 @@ ExitStatus status_from(int raw) {
   return s;
 }
 
-std::string env_name(const std::string& entry) { return entry.substr(0, entry.find('=')); }
+std::string env_name(const std::string& entry) {
+  return entry.substr(0, entry.find('='));
+}
 
 }  // namespace
 
 std::string ExitStatus::describe() const {
   if (timed_out) return "timed out (killed)";
   if (exited) return "exit code " + std::to_string(code);
-  if (signaled) return "killed by signal " + std::to_string(signal) + " (" + strsignal(signal) + ")";
+  if (signaled)
+    return "killed by signal " + std::to_string(signal) + " (" + strsignal(signal) + ")";
   return "unknown status";
 }
 
 Process::Process(const fs::path& binary, std::vector<std::string> args, fs::path stdout_path,
                  fs::path stderr_path, const std::vector<std::string>& extra_env,
                  bool own_process_group)
-    : binary_(binary), args_(std::move(args)), stdout_path_(std::move(stdout_path)),
-      stderr_path_(std::move(stderr_path)), own_group_(own_process_group) {
+    : binary_(binary),
+      args_(std::move(args)),
+      stdout_path_(std::move(stdout_path)),
+      stderr_path_(std::move(stderr_path)),
+      own_group_(own_process_group) {
   std::vector<std::string> argv_storage = {binary_.string()};
   argv_storage.insert(argv_storage.end(), args_.begin(), args_.end());
   std::vector<char*> argv;
@@ -159,8 +164,12 @@ void Process::signal_group(int sig) const {
   if (pid_ > 0 && own_group_) ::kill(-pid_, sig);
 }
 
-std::string Process::stdout_text() const { return read_file(stdout_path_); }
-std::string Process::stderr_text() const { return read_file(stderr_path_); }
+std::string Process::stdout_text() const {
+  return read_file(stdout_path_);
+}
+std::string Process::stderr_text() const {
+  return read_file(stderr_path_);
+}
 
 std::string Process::describe() const {
   std::string text = binary_.filename().string();
@@ -219,7 +228,7 @@ std::map<std::string, FileSnapshot> snapshot_tree(const fs::path& root) {
   for (const auto& entry : fs::recursive_directory_iterator(root, ec)) {
     if (!entry.is_regular_file()) continue;
     files[fs::relative(entry.path(), root).string()] = {read_file(entry.path()),
-                                                         fs::last_write_time(entry.path())};
+                                                        fs::last_write_time(entry.path())};
   }
   return files;
 }
@@ -303,6 +312,8 @@ bool wait_until(const std::function<bool()>& condition, std::chrono::millisecond
   }
 }
 
-void become_subreaper() { ::prctl(PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0); }
+void become_subreaper() {
+  ::prctl(PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0);
+}
 
 }  // namespace longjump::it

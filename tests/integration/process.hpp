@@ -27,9 +27,9 @@ using namespace std::chrono_literals;
 
 /// How a process ended (or did not).
 struct ExitStatus {
-  bool exited = false;     // ended by exit(): `code` is valid
+  bool exited = false;  // ended by exit(): `code` is valid
   int code = -1;
-  bool signaled = false;   // ended by a signal: `signal` is valid
+  bool signaled = false;  // ended by a signal: `signal` is valid
   int signal = 0;
   bool timed_out = false;  // still running at the deadline: it was SIGKILLed
 

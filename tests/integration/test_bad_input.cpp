@@ -85,7 +85,8 @@ TEST_F(BadInput, PopulationZeroIsRefused) {
 }
 
 TEST_F(BadInput, MutationRateAboveOneIsRefused) {
-  expect_refused(plus(zdt1_small(), {"--mutation-rate", "1.5"}), {"mutation_rate", "1.5", "allowed"});
+  expect_refused(plus(zdt1_small(), {"--mutation-rate", "1.5"}),
+                 {"mutation_rate", "1.5", "allowed"});
 }
 
 TEST_F(BadInput, UnknownProblemIsRefused) {
@@ -106,11 +107,12 @@ TEST_F(BadInput, ConfigFileWithUnknownFieldIsRefused) {
 
 TEST_F(BadInput, LocalWorkersZeroWithoutBindIsRefused) {
   const fs::path out = dir() / "out";
-  auto master = run_master("refused", plus(zdt1_small(), {"--out", out.string(), "--local-workers", "0"}),
-                           20s);
+  auto master = run_master(
+      "refused", plus(zdt1_small(), {"--out", out.string(), "--local-workers", "0"}), 20s);
   ASSERT_TRUE(master->status().exited) << master->describe();
   EXPECT_NE(master->status().code, 0) << master->describe();
-  EXPECT_NE(master->stderr_text().find("--local-workers 0"), std::string::npos) << master->describe();
+  EXPECT_NE(master->stderr_text().find("--local-workers 0"), std::string::npos)
+      << master->describe();
   EXPECT_NE(master->stderr_text().find("--bind"), std::string::npos) << master->describe();
   EXPECT_FALSE(fs::exists(out));
 }
@@ -147,7 +149,8 @@ TEST_F(BadInput, WorkerWithInvalidConnectEndpointIsRefusedNamingTheFlag) {
 }
 
 TEST_F(BadInput, WorkerWithZeroSlotsIsRefused) {
-  auto worker = start(worker_binary(), "worker", {"--connect", "tcp://127.0.0.1:1", "--slots", "0"});
+  auto worker =
+      start(worker_binary(), "worker", {"--connect", "tcp://127.0.0.1:1", "--slots", "0"});
   worker->wait(20s);
   ASSERT_TRUE(worker->status().exited) << worker->describe();
   EXPECT_NE(worker->status().code, 0) << worker->describe();
@@ -207,7 +210,8 @@ TEST_F(BadInput, ResumeWithFewerGenerationsThanDoneIsRefused) {
   auto resumed = run_master("resumed", fewer.args(out), 20s);
   ASSERT_TRUE(resumed->status().exited) << resumed->describe();
   EXPECT_NE(resumed->status().code, 0) << resumed->describe();
-  EXPECT_NE(resumed->stderr_text().find("generations = 5"), std::string::npos) << resumed->describe();
+  EXPECT_NE(resumed->stderr_text().find("generations = 5"), std::string::npos)
+      << resumed->describe();
   EXPECT_TRUE(snapshot_tree(out) == before) << "a refused resume changed files in " << out;
 }
 

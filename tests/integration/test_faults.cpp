@@ -34,7 +34,8 @@ class Faults : public IntegrationTest {
       auto master = start_master("master" + std::to_string(attempt), args);
       wait_until(
           [&] {
-            return master->stderr_text().find("master listening on " + endpoint) != std::string::npos ||
+            return master->stderr_text().find("master listening on " + endpoint) !=
+                       std::string::npos ||
                    !master->running();
           },
           15s);
@@ -89,8 +90,7 @@ TEST_F(Faults, LocalWorkerKilledMidTaskIsReplacedAndResultsAreIdentical) {
                !master->running();
       },
       15s);
-  EXPECT_TRUE(replaced && now.size() == 2 &&
-              std::find(now.begin(), now.end(), victim) == now.end())
+  EXPECT_TRUE(replaced && now.size() == 2 && std::find(now.begin(), now.end(), victim) == now.end())
       << "no replacement for the killed worker " << victim << ": " << master->describe();
 
   const ExitStatus status = master->wait(90s);
@@ -149,7 +149,8 @@ TEST_F(Faults, RemoteWorkersJoiningLateServeTheRunAndExitOnShutdown) {
 }
 
 // A DEALER of the test's own, with a bounded receive.
-zmq::socket_t dealer(zmq::context_t& context, const std::string& identity, const std::string& endpoint) {
+zmq::socket_t dealer(zmq::context_t& context, const std::string& identity,
+                     const std::string& endpoint) {
   zmq::socket_t socket(context, zmq::socket_type::dealer);
   socket.set(zmq::sockopt::linger, 1000);
   socket.set(zmq::sockopt::rcvtimeo, 200);
@@ -166,7 +167,8 @@ std::optional<std::string> await_reject(zmq::socket_t& socket, std::chrono::mill
         zmq::message_t frame;
         if (!socket.recv(frame, zmq::recv_flags::none)) return false;
         const DecodedEnvelope decoded = decode_envelope(frame.to_string_view());
-        if (decoded.envelope && decoded.envelope->has_reject()) reason = decoded.envelope->reject().reason();
+        if (decoded.envelope && decoded.envelope->has_reject())
+          reason = decoded.envelope->reject().reason();
         return reason.has_value();
       },
       timeout, 0ms);
@@ -237,7 +239,8 @@ TEST_F(Faults, GarbageFramesAreCountedAndDroppedWithoutHarm) {
     ++reached_application;
     // Frames are handled in order: the second Reject proves all of the above were read.
     const auto first_reject = await_reject(a, 15s);
-    ASSERT_TRUE(first_reject.has_value()) << "no Reject for the empty frame: " << master->describe();
+    ASSERT_TRUE(first_reject.has_value())
+        << "no Reject for the empty frame: " << master->describe();
     const auto second_reject = await_reject(a, 15s);
     ASSERT_TRUE(second_reject.has_value())
         << "no Reject for protocol version 2: " << master->describe();
@@ -254,7 +257,8 @@ TEST_F(Faults, GarbageFramesAreCountedAndDroppedWithoutHarm) {
     sockaddr_in address{};
     address.sin_family = AF_INET;
     address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    address.sin_port = htons(static_cast<std::uint16_t>(std::stoi(endpoint.substr(endpoint.rfind(':') + 1))));
+    address.sin_port =
+        htons(static_cast<std::uint16_t>(std::stoi(endpoint.substr(endpoint.rfind(':') + 1))));
     ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
     const std::string noise = random_bytes(64 * 1024, 3);
     (void)::send(fd, noise.data(), noise.size(), MSG_NOSIGNAL);  // the master may hang up early
@@ -282,7 +286,6 @@ TEST_F(Faults, GarbageFramesAreCountedAndDroppedWithoutHarm) {
   EXPECT_NE(err.find("has not said Hello"), std::string::npos) << err;
   expect_same_results(expected, out);
 }
-
 
 // The other direction: a fake master (a ROUTER of the test's own) feeds a real worker garbage
 // between the valid messages of a conversation. The worker drops the garbage, still evaluates the
@@ -412,7 +415,8 @@ TEST_F(Faults, WorkerDropsGarbageFromItsMasterAndStillServes) {
   EXPECT_TRUE(worker->wait(15s).ok()) << worker->describe();
   const std::string err = worker->stderr_text();
   std::size_t logged = 0;
-  for (std::size_t at = err.find("dropped a"); at != std::string::npos; at = err.find("dropped a", at + 1)) {
+  for (std::size_t at = err.find("dropped a"); at != std::string::npos;
+       at = err.find("dropped a", at + 1)) {
     ++logged;
   }
   EXPECT_GE(logged, garbage) << err;

@@ -116,7 +116,8 @@ TEST_F(Resume, CtrlCToTheWholeProcessGroupResumesToIdenticalResults) {
   ASSERT_FALSE(HasFailure());
 
   const fs::path out = dir() / "run";
-  auto master = start(master_binary(), "interrupted", spec.args(out), {}, /*own_process_group=*/true);
+  auto master =
+      start(master_binary(), "interrupted", spec.args(out), {}, /*own_process_group=*/true);
   ASSERT_TRUE(wait_for_generation(*master, 5)) << master->describe();
   const std::vector<pid_t> workers = wait_for_local_workers(*master, 2);
   ASSERT_EQ(workers.size(), 2u) << master->describe();
@@ -144,9 +145,11 @@ TEST_F(Resume, SigintDuringTheFirstGenerationCanBeResumed) {
 
   const fs::path out = dir() / "run";
   auto master = start_master("interrupted", spec.args(out));
-  ASSERT_TRUE(wait_until([&] { return master->stderr_text().find("joined with") != std::string::npos ||
-                                      !master->running(); },
-                         15s))
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return master->stderr_text().find("joined with") != std::string::npos || !master->running();
+      },
+      15s))
       << master->describe();
   std::this_thread::sleep_for(500ms);  // a few results in, the generation far from done
   ASSERT_EQ(last_generation(master->stdout_text()), 0u) << master->describe();
@@ -195,7 +198,8 @@ TEST_F(Resume, PrintedResumeCommandWorksVerbatim) {
   const std::string marker = "resume with: ";
   const std::size_t at = said.find(marker);
   ASSERT_NE(at, std::string::npos) << said;
-  std::istringstream command(said.substr(at + marker.size(), said.find('\n', at) - at - marker.size()));
+  std::istringstream command(
+      said.substr(at + marker.size(), said.find('\n', at) - at - marker.size()));
   std::string program;
   command >> program;
   ASSERT_EQ(program, "longjump-master") << said;

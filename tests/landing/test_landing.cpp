@@ -44,7 +44,8 @@ const PitSetup& full() {
 TEST(Landing, ZeroActivationJumpLandsLikeThePapersFigure3) {
   const PitSetup& s = floating();
   LandingTrace trace;
-  const LandingOutcome out = simulate_landing(s.body, s.sand, constant_controls(s.body, 0.0), &trace);
+  const LandingOutcome out =
+      simulate_landing(s.body, s.sand, constant_controls(s.body, 0.0), &trace);
   ASSERT_TRUE(out.ok) << out.error;
   EXPECT_GT(out.first_contact_time_s, 0.70);
   EXPECT_LT(out.first_contact_time_s, 0.85);
@@ -91,7 +92,8 @@ void expect_floating_matches_full(const Controls& controls) {
   if (!f.ok) return;
   EXPECT_NEAR(f.distance_m, g.distance_m, 0.02);
   EXPECT_NEAR(f.peak_joint_load_N, g.peak_joint_load_N, 0.10 * g.peak_joint_load_N);
-  const double cost_ratio = static_cast<double>(g.particle_steps) / static_cast<double>(f.particle_steps);
+  const double cost_ratio =
+      static_cast<double>(g.particle_steps) / static_cast<double>(f.particle_steps);
   testing::Test::RecordProperty("cost_ratio", std::to_string(cost_ratio));
   std::printf("floating %.4f m %.0f N, full %.4f m %.0f N, cost ratio %.2f\n", f.distance_m,
               f.peak_joint_load_N, g.distance_m, g.peak_joint_load_N, cost_ratio);
@@ -115,7 +117,8 @@ TEST(LandingLong, DISABLED_FloatingWindowMatchesTheFullPitOnRandomGenomes) {
     Bits bits(info.layout.total_bits());
     for (auto& b : bits) b = static_cast<std::uint8_t>(rng.below(2));
     SCOPED_TRACE("genome " + std::to_string(g));
-    expect_floating_matches_full(controls_from_genes(floating().body, decode_unit_genes(bits, info.layout)));
+    expect_floating_matches_full(
+        controls_from_genes(floating().body, decode_unit_genes(bits, info.layout)));
   }
 }
 

@@ -20,8 +20,8 @@ TEST(QuickPreset, OptimisesTheLongJumpOnLocalWorkers) {
   const fs::path out = dir / "run";
   const std::string command = std::string(LONGJUMP_BIN_DIR) +
                               "/longjump-master --preset quick --population 2 --generations 2 "
-                              "--local-workers 2 --log-level warn --out " + out.string() + " > " +
-                              (dir / "log").string() + " 2>&1";
+                              "--local-workers 2 --log-level warn --out " +
+                              out.string() + " > " + (dir / "log").string() + " 2>&1";
   const int status = std::system(command.c_str());
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command;
   std::ifstream archive(out / "archive.csv");

@@ -53,10 +53,20 @@ double median_hypervolume(const std::string& preset) {
   return values[2];
 }
 
-TEST(Quality, Zdt1) { EXPECT_GE(median_hypervolume("zdt1"), 0.78); }
-TEST(Quality, Zdt2) { EXPECT_GE(median_hypervolume("zdt2"), 0.40); }
-TEST(Quality, Zdt3) { EXPECT_GE(median_hypervolume("zdt3"), 1.18); }
-TEST(Quality, Zdt6) { EXPECT_GE(median_hypervolume("zdt6"), 0.48); }
-TEST(Quality, Dtlz2) { EXPECT_GE(median_hypervolume("dtlz2"), 0.66); }
+TEST(Quality, Zdt1) {
+  EXPECT_GE(median_hypervolume("zdt1"), 0.78);
+}
+TEST(Quality, Zdt2) {
+  EXPECT_GE(median_hypervolume("zdt2"), 0.40);
+}
+TEST(Quality, Zdt3) {
+  EXPECT_GE(median_hypervolume("zdt3"), 1.18);
+}
+TEST(Quality, Zdt6) {
+  EXPECT_GE(median_hypervolume("zdt6"), 0.48);
+}
+TEST(Quality, Dtlz2) {
+  EXPECT_GE(median_hypervolume("dtlz2"), 0.66);
+}
 
 }  // namespace

@@ -24,8 +24,9 @@ class Simulate : public testing::Test {
 
   // Runs the worker binary with `args`; returns the exit code, stderr in `err_`.
   int run(const std::string& args) {
-    const std::string command = std::string(LONGJUMP_BIN_DIR) + "/longjump-worker simulate " + args +
-                                " > " + (dir_ / "stdout").string() + " 2> " + (dir_ / "stderr").string();
+    const std::string command = std::string(LONGJUMP_BIN_DIR) + "/longjump-worker simulate " +
+                                args + " > " + (dir_ / "stdout").string() + " 2> " +
+                                (dir_ / "stderr").string();
     const int status = std::system(command.c_str());
     err_ = read(dir_ / "stderr");
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -84,7 +85,9 @@ TEST_F(Simulate, GenomeFileGivesTheSameAsItsConstant) {
   // 19 muscles x 7 points x 10 bits, all ones: every control value 1023/1023 = 1.
   // 1330 bits: 332 hex digits of ones, then binary 11 and six zero padding bits.
   std::ofstream(dir_ / "ones.hex") << std::string(1330 / 4, 'f') << "c0\n";
-  ASSERT_EQ(run("--sand none --genome " + (dir_ / "ones.hex").string() + " --out " + (dir_ / "g").string()), 0)
+  ASSERT_EQ(run("--sand none --genome " + (dir_ / "ones.hex").string() + " --out " +
+                (dir_ / "g").string()),
+            0)
       << err_;
   ASSERT_EQ(run("--sand none --constant 1 --out " + (dir_ / "c").string()), 0) << err_;
   const auto g = nlohmann::json::parse(read(dir_ / "g" / "objectives.json"));
@@ -111,8 +114,8 @@ TEST_F(Simulate, TheLandingInTheSandIsTheSameInAnotherProcess) {
 TEST_F(Simulate, DivergenceIsReportedAsFailedNotACrash) {
   std::ofstream(dir_ / "drift.textproto")
       << "simulation { body_dt_s: 0.01 max_joint_separation_m: 1e-12 }\n";
-  EXPECT_EQ(run("--sand none --constant 1 --config " + (dir_ / "drift.textproto").string() + " --out " +
-                (dir_ / "f").string()),
+  EXPECT_EQ(run("--sand none --constant 1 --config " + (dir_ / "drift.textproto").string() +
+                " --out " + (dir_ / "f").string()),
             1);
   const auto j = nlohmann::json::parse(read(dir_ / "f" / "objectives.json"));
   EXPECT_EQ(j["status"], "FAILED");
@@ -128,7 +131,8 @@ TEST_F(Simulate, BadInputIsRefusedBeforeAnythingIsWritten) {
   EXPECT_EQ(run("--sand wet --zero --out " + out.string()), 2);
   EXPECT_NE(err_.find("sand.mode"), std::string::npos) << err_;
   std::ofstream(dir_ / "short.hex") << "abcd\n";
-  EXPECT_EQ(run("--sand none --genome " + (dir_ / "short.hex").string() + " --out " + out.string()), 2);
+  EXPECT_EQ(run("--sand none --genome " + (dir_ / "short.hex").string() + " --out " + out.string()),
+            2);
   EXPECT_NE(err_.find("genome"), std::string::npos) << err_;
   EXPECT_FALSE(fs::exists(out));
 }

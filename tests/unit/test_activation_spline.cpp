@@ -1,5 +1,3 @@
-#include "worker/sim/activation_spline.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "worker/sim/activation_spline.hpp"
 
 namespace longjump::sim {
 namespace {
@@ -46,7 +46,8 @@ TEST(ActivationSpline, HasNaturalEndConditions) {
   // S'' is linear on the end pieces, so extrapolate from two interior samples to the end.
   const double at_start = 2.0 * second_derivative(s, e, d) - second_derivative(s, 2 * e, d);
   const double end = s.duration_s();
-  const double at_end = 2.0 * second_derivative(s, end - e, d) - second_derivative(s, end - 2 * e, d);
+  const double at_end =
+      2.0 * second_derivative(s, end - e, d) - second_derivative(s, end - 2 * e, d);
   EXPECT_NEAR(at_start, 0.0, 1e-4);
   EXPECT_NEAR(at_end, 0.0, 1e-4);
   // Not vacuous: the curvature inside is large.

@@ -1,10 +1,10 @@
-#include "worker/sim/benchmark_problems.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <vector>
+
+#include "worker/sim/benchmark_problems.hpp"
 
 namespace longjump::sim {
 namespace {
@@ -76,7 +76,8 @@ TEST(Benchmarks, GenesMapIntoTheBox) {
 
 TEST(Benchmarks, WrongSizesAndProblemsThrow) {
   EXPECT_THROW(evaluate_benchmark(v1::ZDT1, std::vector<double>(10, 0.0)), std::invalid_argument);
-  EXPECT_THROW(evaluate_benchmark(v1::LONGJUMP, std::vector<double>(10, 0.0)), std::invalid_argument);
+  EXPECT_THROW(evaluate_benchmark(v1::LONGJUMP, std::vector<double>(10, 0.0)),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -41,7 +41,8 @@ void set_consistent_velocity(const BodyModel& m, BodyState& s, Vec2 root_v,
   for (const Joint& j : m.joints) {
     const auto lever = [&](int seg, const Vec2& local) {
       const double a = m.segments[seg].rest_direction_rad + s.q[3 * seg + 2];
-      return Vec2{local.x * std::cos(a) - local.y * std::sin(a), local.x * std::sin(a) + local.y * std::cos(a)};
+      return Vec2{local.x * std::cos(a) - local.y * std::sin(a),
+                  local.x * std::sin(a) + local.y * std::cos(a)};
     };
     const Vec2 u = lever(j.parent, j.parent_point_m);
     const Vec2 w = lever(j.child, j.child_point_m);
@@ -63,8 +64,8 @@ struct Integration {
   double max_separation = 0;
 };
 
-Integration integrate(const BodyModel& m, const Controls& controls, BodyState s, double dt, double t_end,
-              bool baumgarte) {
+Integration integrate(const BodyModel& m, const Controls& controls, BodyState s, double dt,
+                      double t_end, bool baumgarte) {
   BodyIntegrator integrator(m, controls, baumgarte);
   ConstraintSolver solver(m);
   Integration r;
@@ -91,7 +92,8 @@ TEST(Body, PresetModelIsComplete) {
 TEST(Body, TakeoffPutsTheToeTipAtTheOriginWithJointsTogether) {
   const BodyModel m = build_body_model(paper_config());
   const BodyState s = takeoff_state(m);
-  const Vec2 tip = world_point(m.segments[m.anchor_segment], &s.q[3 * m.anchor_segment], m.anchor_point_m);
+  const Vec2 tip =
+      world_point(m.segments[m.anchor_segment], &s.q[3 * m.anchor_segment], m.anchor_point_m);
   EXPECT_NEAR(tip.x, 0.0, 1e-15);
   EXPECT_NEAR(tip.y, 0.0, 1e-15);
   ConstraintSolver solver(m);
@@ -147,7 +149,8 @@ TEST(Body, DampingDissipatesAndConservesAngularMomentum) {
   const double e0 = kinetic_energy_J(m, s.v) + potential_energy_J(m, s.q);
   const Integration r = integrate(m, constant_controls(m, 0.0), s, m.body_dt_s, 0.6, true);
   // Internal torques cannot change the angular momentum; dampers only take energy out.
-  EXPECT_LT(std::abs(angular_momentum_about_com(m, r.state.q, r.state.v) - l0) / std::abs(l0), 1e-6);
+  EXPECT_LT(std::abs(angular_momentum_about_com(m, r.state.q, r.state.v) - l0) / std::abs(l0),
+            1e-6);
   EXPECT_LT(kinetic_energy_J(m, r.state.v) + potential_energy_J(m, r.state.q), e0 - 1.0);
 }
 
@@ -209,17 +212,21 @@ TEST(Body, HangingBodyCarriesExactlyItsWeight) {
   for (std::size_t j = 1; j < m.joints.size(); ++j) {
     const Joint& jt = m.joints[j];
     const Vec2 at = world_point(m.segments[jt.parent], &q[3 * jt.parent], jt.parent_point_m);
-    const Vec2 off = world_point(m.segments[jt.child], std::array<double, 3>{0, 0, 0}.data(), jt.child_point_m);
+    const Vec2 off =
+        world_point(m.segments[jt.child], std::array<double, 3>{0, 0, 0}.data(), jt.child_point_m);
     q[3 * jt.child] = at.x - off.x;
     q[3 * jt.child + 1] = at.y - off.y;
   }
-  std::vector<double> v(m.dof(), 0.0), applied(m.dof(), 0.0), qdd(m.dof()), lambda(2 * m.joints.size());
-  for (std::size_t i = 0; i < m.segments.size(); ++i) applied[3 * i + 1] = -m.segments[i].mass_kg * m.gravity_mps2;
+  std::vector<double> v(m.dof(), 0.0), applied(m.dof(), 0.0), qdd(m.dof()),
+      lambda(2 * m.joints.size());
+  for (std::size_t i = 0; i < m.segments.size(); ++i)
+    applied[3 * i + 1] = -m.segments[i].mass_kg * m.gravity_mps2;
   ConstraintSolver solver(m);
   for (std::size_t j = 0; j < m.joints.size(); ++j) {
     ASSERT_LT(solver.separation(q.data(), j), 1e-12) << m.joints[j].name;
   }
-  ASSERT_TRUE(solver.accelerations(q.data(), v.data(), applied.data(), true, qdd.data(), lambda.data()));
+  ASSERT_TRUE(
+      solver.accelerations(q.data(), v.data(), applied.data(), true, qdd.data(), lambda.data()));
   const double weight = total_mass(m) * m.gravity_mps2;
   // The pin holds the body up: the child (the body) feels -lambda = +weight.
   EXPECT_NEAR(-lambda[1], weight, 1e-9 * weight);
@@ -255,7 +262,8 @@ TEST(Body, ActivationDynamicsDelaysTheRise) {
   // From a = 0 under u = 1: a = 1 - exp(-t / tau), so
   // integral of a^2 = T - 2 tau (1 - e^(-T/tau)) + tau/2 (1 - e^(-2T/tau)).
   const double tau = m.activation_tau_s, t = m.duration_s;
-  const double integral = t - 2 * tau * (1 - std::exp(-t / tau)) + tau / 2 * (1 - std::exp(-2 * t / tau));
+  const double integral =
+      t - 2 * tau * (1 - std::exp(-t / tau)) + tau / 2 * (1 - std::exp(-2 * t / tau));
   EXPECT_NEAR(out.effort, 19.0 * integral / t, 1e-9);
 }
 
@@ -278,17 +286,21 @@ TEST(Body, BadModelNumbersNameTheField) {
     }
     return "";
   };
-  EXPECT_NE(error_for([](RunConfig& c) { c.mutable_body()->mutable_segments(2)->set_mass_kg(-1); })
-                .find("mass_kg"),
+  EXPECT_NE(error_for([](RunConfig& c) {
+              c.mutable_body()->mutable_segments(2)->set_mass_kg(-1);
+            }).find("mass_kg"),
             std::string::npos);
-  EXPECT_NE(error_for([](RunConfig& c) { c.mutable_body()->mutable_muscles(0)->clear_moment_arm_m(); })
-                .find("moment_arm_m"),
+  EXPECT_NE(error_for([](RunConfig& c) {
+              c.mutable_body()->mutable_muscles(0)->clear_moment_arm_m();
+            }).find("moment_arm_m"),
             std::string::npos);
-  EXPECT_NE(error_for([](RunConfig& c) { c.mutable_body()->mutable_joints(1)->set_parent("nope"); })
-                .find("parent"),
+  EXPECT_NE(error_for([](RunConfig& c) {
+              c.mutable_body()->mutable_joints(1)->set_parent("nope");
+            }).find("parent"),
             std::string::npos);
-  EXPECT_NE(error_for([](RunConfig& c) { c.mutable_simulation()->set_body_dt_s(0.5); })
-                .find("simulation.body_dt_s"),
+  EXPECT_NE(error_for([](RunConfig& c) {
+              c.mutable_simulation()->set_body_dt_s(0.5);
+            }).find("simulation.body_dt_s"),
             std::string::npos);
 }
 

@@ -1,10 +1,10 @@
-#include "worker/sim/dem/capsule_contact.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <utility>
+
+#include "worker/sim/dem/capsule_contact.hpp"
 
 namespace longjump::sim::dem {
 namespace {

@@ -1,10 +1,10 @@
-#include "master/checkpoint_store.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+
+#include "master/checkpoint_store.hpp"
 
 namespace longjump {
 namespace {

@@ -1,15 +1,16 @@
-#include "common/config.hpp"
-
 #include <gtest/gtest.h>
 
 #include <string>
 
+#include "common/config.hpp"
 #include "common/problem_info.hpp"
 
 namespace longjump {
 namespace {
 
-RunConfig effective_preset(const std::string& name) { return make_effective(load_preset(name)); }
+RunConfig effective_preset(const std::string& name) {
+  return make_effective(load_preset(name));
+}
 
 // The message of the ConfigError thrown by make_effective for `text` layered on the zdt1 preset.
 std::string error_for(const std::string& text) {
@@ -25,8 +26,8 @@ std::string error_for(const std::string& text) {
 
 TEST(Config, EveryPresetIsValid) {
   const auto names = preset_names();
-  for (const char* expected : {"paper-case1", "paper-case2", "quick", "zdt1", "zdt2", "zdt3",
-                               "zdt4", "zdt6", "dtlz2"}) {
+  for (const char* expected :
+       {"paper-case1", "paper-case2", "quick", "zdt1", "zdt2", "zdt3", "zdt4", "zdt6", "dtlz2"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
   }
   for (const auto& name : names) EXPECT_NO_THROW(effective_preset(name)) << name;
@@ -89,7 +90,8 @@ TEST(Config, BadValuesNameFieldValueAndRange) {
   EXPECT_NE(error_for("generations: 0").find("generations = 0"), std::string::npos);
   EXPECT_NE(error_for("archive_size: 0").find("archive_size = 0"), std::string::npos);
   EXPECT_NE(error_for("density_k: 60").find("density_k = 60"), std::string::npos);
-  EXPECT_NE(error_for("hypervolume_reference: [1]").find("hypervolume_reference"), std::string::npos);
+  EXPECT_NE(error_for("hypervolume_reference: [1]").find("hypervolume_reference"),
+            std::string::npos);
   EXPECT_NE(error_for("objectives: [DISTANCE]").find("objectives"), std::string::npos);
   EXPECT_NE(error_for("sand { mode: FULL }").find("sand"), std::string::npos);
   EXPECT_NE(error_for("service { heartbeat_interval_s: 0 }").find("service.heartbeat_interval_s"),
@@ -167,7 +169,8 @@ TEST(Config, TextRoundTripIsExact) {
 
 TEST(ProblemInfo, ColumnsAndSenses) {
   const ProblemInfo lj = problem_info(effective_preset("paper-case2"));
-  EXPECT_EQ(lj.objective_columns, (std::vector<std::string>{"distance_m", "effort", "joint_load_N"}));
+  EXPECT_EQ(lj.objective_columns,
+            (std::vector<std::string>{"distance_m", "effort", "joint_load_N"}));
   EXPECT_EQ(to_minimised(lj, {6.5, 0.2, 3000}), (std::vector<double>{-6.5, 0.2, 3000}));
   const ProblemInfo dtlz = problem_info(effective_preset("dtlz2"));
   EXPECT_EQ(dtlz.objective_columns.size(), 3u);

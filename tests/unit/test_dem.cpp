@@ -1,11 +1,11 @@
 // The DEM of disks against analytic answers: restitution, contact duration, energy conservation
 // without dissipation, rolling and sliding on an incline, determinism.
-#include "worker/sim/dem/dem_world.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+
+#include "worker/sim/dem/dem_world.hpp"
 
 namespace longjump::sim::dem {
 namespace {
@@ -74,7 +74,8 @@ TEST(Dem, ContactLastsTheDampedHalfPeriod) {
     EXPECT_NEAR(impact.contact_time_s, t_c, 0.02 * t_c) << "e = " << e;
   }
   // The closed form itself: undamped, t_c = pi sqrt(m / k).
-  EXPECT_NEAR(params(1.0, 0).contact_duration_s(kMass), std::numbers::pi * std::sqrt(kMass / 1e4), 1e-15);
+  EXPECT_NEAR(params(1.0, 0).contact_duration_s(kMass), std::numbers::pi * std::sqrt(kMass / 1e4),
+              1e-15);
 }
 
 TEST(Dem, EnergyIsConservedWithoutDampingAndFriction) {
@@ -83,13 +84,15 @@ TEST(Dem, EnergyIsConservedWithoutDampingAndFriction) {
   Particles particles;
   for (int row = 0; row < 4; ++row) {
     for (int col = 0; col < 5; ++col) {
-      particles.add(0.02 + 0.025 * col, 0.02 + 0.025 * row, kRadius * (1.0 + 0.1 * ((row + col) % 3)), kMass);
+      particles.add(0.02 + 0.025 * col, 0.02 + 0.025 * row,
+                    kRadius * (1.0 + 0.1 * ((row + col) % 3)), kMass);
       particles.vx.back() = 0.3 * std::cos(1.7 * (row * 5 + col));
       particles.vy.back() = 0.3 * std::sin(2.3 * (row * 5 + col));
     }
   }
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    particles.mass[i] = kDensity * std::numbers::pi * particles.radius[i] * particles.radius[i] * kDepth;
+    particles.mass[i] =
+        kDensity * std::numbers::pi * particles.radius[i] * particles.radius[i] * kDepth;
     particles.inertia[i] = 0.5 * particles.mass[i] * particles.radius[i] * particles.radius[i];
   }
   const std::vector<Wall> box = {{0, 0, 0, 1}, {0, 0.12, 0, -1}, {0, 0, 1, 0}, {0.14, 0, -1, 0}};
@@ -124,7 +127,9 @@ double incline_acceleration(double theta, double mu) {
   const double dt = p.contact_duration_s(kMass) / 50;
   // Let the contact settle into steady rolling, then measure velocity change along the slope.
   const double down_x = -std::cos(theta), down_y = -std::sin(theta);
-  const auto speed = [&] { return world.particles().vx[0] * down_x + world.particles().vy[0] * down_y; };
+  const auto speed = [&] {
+    return world.particles().vx[0] * down_x + world.particles().vy[0] * down_y;
+  };
   for (int i = 0; i < 2000; ++i) world.step(dt);
   const double v0 = speed();
   const int steps = 20000;
@@ -153,9 +158,11 @@ TEST(Dem, RunsAreBitIdentical) {
   const auto run = [] {
     Particles particles;
     for (int i = 0; i < 60; ++i) {
-      particles.add(0.011 * (i % 10) + 0.006, 0.006 + 0.011 * (i / 10) + 0.0005 * (i % 3), kRadius, kMass);
+      particles.add(0.011 * (i % 10) + 0.006, 0.006 + 0.011 * (i / 10) + 0.0005 * (i % 3), kRadius,
+                    kMass);
     }
-    DemWorld world(params(0.4, 0.5, 0.2), 9.81, {{0, 0, 0, 1}, {0, 0, 1, 0}, {0.115, 0, -1, 0}}, particles);
+    DemWorld world(params(0.4, 0.5, 0.2), 9.81, {{0, 0, 0, 1}, {0, 0, 1, 0}, {0.115, 0, -1, 0}},
+                   particles);
     for (int s = 0; s < 3000; ++s) world.step(2e-5);
     return world.particles();
   };

@@ -1,9 +1,8 @@
-#include "common/envelope.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "common/envelope.hpp"
 #include "common/rng.hpp"
 #include "master/outputs.hpp"
 
@@ -54,7 +53,8 @@ TEST(Envelope, RandomBytesNeverCrashAndRarelyParse) {
 TEST(Outputs, NumbersRoundTripExactly) {
   Rng rng(3, 4);
   for (int i = 0; i < 10000; ++i) {
-    const double v = (rng.uniform01() - 0.5) * std::pow(10.0, static_cast<double>(rng.below(40)) - 20);
+    const double v =
+        (rng.uniform01() - 0.5) * std::pow(10.0, static_cast<double>(rng.below(40)) - 20);
     EXPECT_EQ(std::stod(format_number(v)), v);
   }
   EXPECT_EQ(format_number(0.5), "0.5");

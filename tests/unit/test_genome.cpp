@@ -1,8 +1,8 @@
-#include "common/genome.hpp"
-
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+
+#include "common/genome.hpp"
 
 namespace longjump {
 namespace {
@@ -18,7 +18,8 @@ TEST(Genome, PacksMostSignificantBitFirst) {
 
 TEST(Genome, RoundTripsThePaperGenomeLength) {
   Bits bits(1330);
-  for (std::size_t i = 0; i < bits.size(); ++i) bits[i] = static_cast<std::uint8_t>((i * 7 + i / 3) % 2);
+  for (std::size_t i = 0; i < bits.size(); ++i)
+    bits[i] = static_cast<std::uint8_t>((i * 7 + i / 3) % 2);
   const std::string packed = pack_bits(bits);
   EXPECT_EQ(packed.size(), 167u);  // ceil(1330 / 8)
   EXPECT_EQ(unpack_bits(packed, 1330), bits);
@@ -35,7 +36,7 @@ TEST(Genome, DecodesIntegerOverFullScale) {
   const GenomeLayout layout{3, 10};
   Bits bits(30, 0);
   for (int b = 0; b < 10; ++b) bits[static_cast<std::size_t>(10 + b)] = 1;  // gene 1: 1023
-  bits[20] = 1;                                                              // gene 2: 512
+  bits[20] = 1;                                                             // gene 2: 512
   const auto values = decode_unit_genes(bits, layout);
   ASSERT_EQ(values.size(), 3u);
   EXPECT_EQ(values[0], 0.0);

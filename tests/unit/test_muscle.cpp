@@ -1,5 +1,3 @@
-#include "worker/sim/muscle.hpp"
-
 #include <gtest/gtest.h>
 
 #include <array>
@@ -8,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "worker/sim/muscle.hpp"
 
 namespace longjump::sim {
 namespace {
@@ -91,9 +91,11 @@ TEST(ForceVelocity, IsContinuousAtZero) {
 // One-sided finite differences at 0: left slope must be Hill's 1 + 1/a, right slope
 // eccentric_slope_ratio times that.
 TEST(ForceVelocity, SlopeRatioAtZeroIsTheConfiguredRatio) {
-  struct Case { double a, plateau, ratio; };
-  for (const Case k : {Case{0.25, 1.5, 2.0}, Case{0.25, 1.8, 1.0}, Case{0.4, 1.4, 3.0},
-                       Case{0.1, 1.6, 0.5}}) {
+  struct Case {
+    double a, plateau, ratio;
+  };
+  for (const Case k :
+       {Case{0.25, 1.5, 2.0}, Case{0.25, 1.8, 1.0}, Case{0.4, 1.4, 3.0}, Case{0.1, 1.6, 0.5}}) {
     MuscleCurves c;
     c.fv_hill_a = k.a;
     c.eccentric_plateau = k.plateau;
@@ -123,17 +125,24 @@ TEST(ForceVelocity, NaNPropagatesInsteadOfBecomingZeroForce) {
 
 // ---------------------------------------------------------------- validation
 
-TEST(ValidateMuscleCurves, AcceptsDefaults) { EXPECT_NO_THROW(validate_muscle_curves(MuscleCurves{})); }
+TEST(ValidateMuscleCurves, AcceptsDefaults) {
+  EXPECT_NO_THROW(validate_muscle_curves(MuscleCurves{}));
+}
 
 TEST(ValidateMuscleCurves, RejectsEachBadFieldByName) {
-  struct Case { double MuscleCurves::*field; const char* name; double bad; };
+  struct Case {
+    double MuscleCurves::*field;
+    const char* name;
+    double bad;
+  };
   const Case cases[] = {
       {&MuscleCurves::fl_width, "fl_width", 0.0},
       {&MuscleCurves::fl_width, "fl_width", -0.45},
       {&MuscleCurves::fv_hill_a, "fv_hill_a", 0.0},
       {&MuscleCurves::fv_hill_a, "fv_hill_a", kNaN},
       {&MuscleCurves::v_max_lopt_per_s, "v_max_lopt_per_s", -10.0},
-      {&MuscleCurves::v_max_lopt_per_s, "v_max_lopt_per_s", std::numeric_limits<double>::infinity()},
+      {&MuscleCurves::v_max_lopt_per_s, "v_max_lopt_per_s",
+       std::numeric_limits<double>::infinity()},
       {&MuscleCurves::eccentric_plateau, "eccentric_plateau", 1.0},
       {&MuscleCurves::eccentric_plateau, "eccentric_plateau", 0.8},
       {&MuscleCurves::eccentric_slope_ratio, "eccentric_slope_ratio", 0.0},
@@ -290,9 +299,8 @@ TEST(JointTorque, IsometricMuscleGivesMomentArmTimesFmaxTimesFl) {
 TEST(JointTorque, IsTheSumOverMusclesSharingTheJoint) {
   const MuscleCurves c;
   // Three muscles on joint 1 (agonist, antagonist, biarticular); joint 0 is held at rest.
-  const std::array<MuscleParams, 3> muscles = {make_muscle(1000.0, 0.1, 0.2),
-                                               make_muscle(2000.0, 0.08, 0.1),
-                                               make_muscle(500.0, 0.05, 0.3)};
+  const std::array<MuscleParams, 3> muscles = {
+      make_muscle(1000.0, 0.1, 0.2), make_muscle(2000.0, 0.08, 0.1), make_muscle(500.0, 0.05, 0.3)};
   const std::array<std::array<double, 2>, 3> r = {{{0.0, 0.05}, {0.0, -0.04}, {0.03, 0.02}}};
   const std::array<double, 3> act = {1.0, 0.5, 0.8};
   const std::array<double, 2> rest{};
@@ -304,8 +312,9 @@ TEST(JointTorque, IsTheSumOverMusclesSharingTheJoint) {
   }
   // By hand:
   //  muscle 0: l_ce = 0.29 - 0.2 = 0.09 = 0.9 l_opt         -> 0.05 * 1.0 * 1000 * exp(-0.01/0.45)
-  //  muscle 1: l_ce = 0.18 + 0.008 - 0.1 = 0.088 = 1.1 l_opt -> -0.04 * 0.5 * 2000 * exp(-0.01/0.45)
-  //  muscle 2: l_ce = 0.35 - 0.004 - 0.3 = 0.046 = 0.92 l_opt -> 0.02 * 0.8 * 500 * exp(-0.0064/0.45)
+  //  muscle 1: l_ce = 0.18 + 0.008 - 0.1 = 0.088 = 1.1 l_opt -> -0.04 * 0.5 * 2000 *
+  //  exp(-0.01/0.45) muscle 2: l_ce = 0.35 - 0.004 - 0.3 = 0.046 = 0.92 l_opt -> 0.02 * 0.8 * 500 *
+  //  exp(-0.0064/0.45)
   const double expected = 0.05 * 1000.0 * std::exp(-0.01 / 0.45) -
                           0.04 * 0.5 * 2000.0 * std::exp(-0.01 / 0.45) +
                           0.02 * 0.8 * 500.0 * std::exp(-0.0064 / 0.45);
@@ -361,7 +370,9 @@ TEST(ActivationRate, FallsWithDeactivationTimeConstant) {
   EXPECT_DOUBLE_EQ(activation_rate(0.0, 0.8, 0.01, 0.04), (0.0 - 0.8) / 0.04);
 }
 
-TEST(ActivationRate, IsZeroAtEquilibrium) { EXPECT_EQ(activation_rate(0.6, 0.6, 0.01, 0.04), 0.0); }
+TEST(ActivationRate, IsZeroAtEquilibrium) {
+  EXPECT_EQ(activation_rate(0.6, 0.6, 0.01, 0.04), 0.0);
+}
 
 // Forward Euler with a small step converges to the exact first-order response.
 TEST(ActivationRate, StepResponsesAreExponentials) {

@@ -1,10 +1,9 @@
 // The settled bed: packing fraction and determinism.
-#include "worker/sim/dem/settled_bed.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
+#include "worker/sim/dem/settled_bed.hpp"
 
 namespace longjump::sim::dem {
 namespace {
@@ -24,7 +23,8 @@ TEST(SandBed, SettlesToARandomDensePacking) {
   const BedSpec spec = small_bed();
   const SettledBed bed = settle_bed(spec);
   ASSERT_TRUE(bed.settled) << "after " << bed.settle_time_s << " s";
-  std::printf("packing test: %zu disks settled in %.3f s simulated\n", bed.particles.size(), bed.settle_time_s);
+  std::printf("packing test: %zu disks settled in %.3f s simulated\n", bed.particles.size(),
+              bed.settle_time_s);
   // Away from the walls and the cut surface by two diameters.
   const double margin = 4 * spec.max_radius_m;
   const double phi = packing_fraction(bed.particles, margin, spec.length_m - margin,

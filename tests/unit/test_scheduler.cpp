@@ -1,6 +1,6 @@
-#include "master/scheduler.hpp"
-
 #include <gtest/gtest.h>
+
+#include "master/scheduler.hpp"
 
 namespace longjump {
 namespace {

@@ -41,7 +41,7 @@ ActivationSpline::ActivationSpline(std::span<const double> values, double knot_s
   // with M_0 = M_{n-1} = 0 (natural ends). The system is strictly diagonally dominant, so the
   // Thomas algorithm needs no pivoting.
   const std::size_t n = values_.size();
-  if (n < 3) return;  // a single segment: the natural spline is the straight line
+  if (n < 3) return;            // a single segment: the natural spline is the straight line
   const std::size_t m = n - 2;  // unknowns M_1 .. M_{n-2}
   const double scale = 6.0 / (spacing_s_ * spacing_s_);
   std::vector<double> c_prime(m);  // modified super-diagonal
@@ -76,6 +76,8 @@ double ActivationSpline::raw(double t_s) const {
              h2_6;
 }
 
-double ActivationSpline::value(double t_s) const { return std::clamp(raw(t_s), 0.0, 1.0); }
+double ActivationSpline::value(double t_s) const {
+  return std::clamp(raw(t_s), 0.0, 1.0);
+}
 
 }  // namespace longjump::sim

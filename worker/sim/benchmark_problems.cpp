@@ -1,11 +1,11 @@
 #include "worker/sim/benchmark_problems.hpp"
 
-#include "common/problem_info.hpp"
-
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+
+#include "common/problem_info.hpp"
 
 namespace longjump::sim {
 namespace {
@@ -14,7 +14,8 @@ constexpr double kPi = std::numbers::pi;
 
 std::size_t variable_count(v1::Problem problem) {
   const std::size_t n = benchmark_variable_count(problem);
-  if (n == 0) throw std::invalid_argument("problem " + std::to_string(problem) + " is not a benchmark");
+  if (n == 0)
+    throw std::invalid_argument("problem " + std::to_string(problem) + " is not a benchmark");
   return n;
 }
 
@@ -83,7 +84,8 @@ std::vector<double> evaluate_benchmark(v1::Problem problem, std::span<const doub
       return {(1.0 + g) * std::cos(a0) * std::cos(a1), (1.0 + g) * std::cos(a0) * std::sin(a1),
               (1.0 + g) * std::sin(a0)};
     }
-    default: break;
+    default:
+      break;
   }
   throw std::invalid_argument("problem " + std::to_string(problem) + " is not a benchmark");
 }

@@ -9,7 +9,8 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-[[noreturn]] void fail(const std::string& field, const std::string& value, const std::string& allowed) {
+[[noreturn]] void fail(const std::string& field, const std::string& value,
+                       const std::string& allowed) {
   throw ConfigError(field + " = " + value + " is not allowed (allowed: " + allowed + ")");
 }
 
@@ -66,7 +67,8 @@ BodyModel build_body_model(const RunConfig& effective) {
   const v1::BodyConfig& body = effective.body();
   const v1::SimulationConfig& sim = effective.simulation();
   BodyModel m;
-  if (body.segments_size() < 1) fail("body.segments", "empty", "at least one segment (the root first)");
+  if (body.segments_size() < 1)
+    fail("body.segments", "empty", "at least one segment (the root first)");
   for (int i = 0; i < body.segments_size(); ++i) {
     const auto& s = body.segments(i);
     const std::string f = "body.segments[" + std::to_string(i) + "] (" + s.name() + ")";
@@ -93,7 +95,8 @@ BodyModel build_body_model(const RunConfig& effective) {
     const std::string f = "body.joints[" + std::to_string(j) + "] (" + c.name() + ")";
     Joint joint;
     joint.name = c.name();
-    if (c.name().empty() || m.joint_index(c.name()) >= 0) fail(f + ".name", c.name(), "a unique non-empty name");
+    if (c.name().empty() || m.joint_index(c.name()) >= 0)
+      fail(f + ".name", c.name(), "a unique non-empty name");
     joint.parent = m.segment_index(c.parent());
     joint.child = m.segment_index(c.child());
     if (joint.parent < 0 || !placed[joint.parent]) {
@@ -140,7 +143,8 @@ BodyModel build_body_model(const RunConfig& effective) {
   require_positive("body.muscle_model.specific_tension_N_per_cm2", mm.specific_tension_n_per_cm2());
   m.activation_dynamics = mm.activation_dynamics();
   require_positive("body.muscle_model.activation_time_constant_s", mm.activation_time_constant_s());
-  require_positive("body.muscle_model.deactivation_time_constant_s", mm.deactivation_time_constant_s());
+  require_positive("body.muscle_model.deactivation_time_constant_s",
+                   mm.deactivation_time_constant_s());
   m.activation_tau_s = mm.activation_time_constant_s();
   m.deactivation_tau_s = mm.deactivation_time_constant_s();
 
@@ -179,13 +183,15 @@ BodyModel build_body_model(const RunConfig& effective) {
   require_finite("body.takeoff_velocity_mps[0]", m.takeoff_velocity_mps.x);
   require_finite("body.takeoff_velocity_mps[1]", m.takeoff_velocity_mps.y);
   m.anchor_segment = m.segment_index(body.takeoff_anchor_segment());
-  if (m.anchor_segment < 0) fail("body.takeoff_anchor_segment", body.takeoff_anchor_segment(), "a segment name");
+  if (m.anchor_segment < 0)
+    fail("body.takeoff_anchor_segment", body.takeoff_anchor_segment(), "a segment name");
   m.anchor_point_m = point_of("body.takeoff_anchor_point_m", body.takeoff_anchor_point_m());
 
   m.duration_s = sim.duration_s();
   require_positive("simulation.duration_s", m.duration_s);
   m.body_dt_s = sim.body_dt_s();
-  if (!(m.body_dt_s > 0 && m.body_dt_s <= 0.01)) fail("simulation.body_dt_s", text(m.body_dt_s), "more than 0 and at most 0.01");
+  if (!(m.body_dt_s > 0 && m.body_dt_s <= 0.01))
+    fail("simulation.body_dt_s", text(m.body_dt_s), "more than 0 and at most 0.01");
   m.baumgarte_alpha_per_s = sim.baumgarte_alpha_per_s();
   m.baumgarte_beta_per_s = sim.baumgarte_beta_per_s();
   require_non_negative("simulation.baumgarte_alpha_per_s", m.baumgarte_alpha_per_s);

@@ -40,16 +40,16 @@ inline constexpr int kWorld = -1;
 
 struct Joint {
   std::string name;
-  int parent = 0;             // segment index, or kWorld
-  int child = 0;              // segment index
-  Vec2 parent_point_m;        // local (along, across) from the parent's centre of mass
-  Vec2 child_point_m;         // local (along, across) from the child's centre of mass
+  int parent = 0;       // segment index, or kWorld
+  int child = 0;        // segment index
+  Vec2 parent_point_m;  // local (along, across) from the parent's centre of mass
+  Vec2 child_point_m;   // local (along, across) from the child's centre of mass
   double min_rad = 0;
   double max_rad = 0;
   double stiffness_Nm_per_rad = 0;
   double damping_Nms_per_rad = 0;
   double takeoff_rad = 0;
-  int axial_segment = 0;      // segment whose long axis defines the axial joint force (J3)
+  int axial_segment = 0;  // segment whose long axis defines the axial joint force (J3)
 };
 
 struct Muscle {
@@ -60,7 +60,7 @@ struct Muscle {
 
 struct BodyModel {
   std::vector<Segment> segments;
-  std::vector<Joint> joints;       // parents before children (tree order from the root)
+  std::vector<Joint> joints;  // parents before children (tree order from the root)
   std::vector<Muscle> muscles;
   MuscleCurves curves;
   bool activation_dynamics = false;
@@ -83,7 +83,8 @@ struct BodyModel {
   double joint_load_filter_s = 0.01;
   /// Body steps in the J3 filter window (at least 1).
   std::size_t joint_load_filter_steps() const {
-    return std::max<std::size_t>(1, static_cast<std::size_t>(joint_load_filter_s / body_dt_s + 0.5));
+    return std::max<std::size_t>(1,
+                                 static_cast<std::size_t>(joint_load_filter_s / body_dt_s + 0.5));
   }
 
   std::size_t dof() const { return 3 * segments.size(); }

@@ -44,11 +44,10 @@ std::vector<int> load_joints(const BodyModel& model) {
 Controls controls_from_genes(const BodyModel& model, std::span<const double> genes) {
   const std::size_t points = model.control_points_per_muscle();
   if (genes.size() != points * model.muscles.size()) {
-    throw std::invalid_argument("longjump genome has " + std::to_string(genes.size()) +
-                                " control values, the model needs " +
-                                std::to_string(points * model.muscles.size()) + " (" +
-                                std::to_string(model.muscles.size()) + " muscles x " +
-                                std::to_string(points) + " points)");
+    throw std::invalid_argument(
+        "longjump genome has " + std::to_string(genes.size()) +
+        " control values, the model needs " + std::to_string(points * model.muscles.size()) + " (" +
+        std::to_string(model.muscles.size()) + " muscles x " + std::to_string(points) + " points)");
   }
   Controls c;
   for (std::size_t i = 0; i < model.muscles.size(); ++i) {
@@ -130,7 +129,8 @@ bool BodyIntegrator::derivative(double t_s, const std::vector<double>& y, std::v
     double a = excitation;
     if (na_ > 0) {
       a = std::clamp(y[2 * n_ + i], 0.0, 1.0);
-      dy[2 * n_ + i] = activation_rate(excitation, a, model_.activation_tau_s, model_.deactivation_tau_s);
+      dy[2 * n_ + i] =
+          activation_rate(excitation, a, model_.activation_tau_s, model_.deactivation_tau_s);
     }
     activation_[i] = a;
     effort_rate += a * a;
@@ -228,7 +228,8 @@ FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
   };
   locate_points(state.q, previous_x, previous_y);
 
-  const auto total_steps = static_cast<std::uint64_t>(std::llround(model.duration_s / model.body_dt_s));
+  const auto total_steps =
+      static_cast<std::uint64_t>(std::llround(model.duration_s / model.body_dt_s));
   std::vector<double> q_start(state.q.size());
   out.distance_m = std::numeric_limits<double>::infinity();
 
@@ -261,7 +262,8 @@ FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
   }
   if (out.error.empty()) {
     out.ok = true;
-    if (integrator.evaluate(state) && options.trace) record_sample(model, state.t_s, state.q, state, *options.trace);
+    if (integrator.evaluate(state) && options.trace)
+      record_sample(model, state.t_s, state.q, state, *options.trace);
   }
   if (!out.touched_down) out.distance_m = 0;
   out.effort = state.effort_integral / model.duration_s;
@@ -281,7 +283,8 @@ void record_sample(const BodyModel& model, double t_s, const std::vector<double>
   trace.muscle_force_N.push_back(derived.muscle_force_N);
   trace.reaction_N.push_back(derived.reaction_N);
   std::vector<double> axial(model.joints.size());
-  for (std::size_t j = 0; j < model.joints.size(); ++j) axial[j] = axial_joint_force(model, q, derived.reaction_N, j);
+  for (std::size_t j = 0; j < model.joints.size(); ++j)
+    axial[j] = axial_joint_force(model, q, derived.reaction_N, j);
   trace.axial_N.push_back(std::move(axial));
 }
 
@@ -293,13 +296,14 @@ StepMonitor::StepMonitor(const BodyModel& model, FlightTrace* trace)
       loaded_(load_joints(model)),
       peaks_(loaded_.size(), MovingPeak(model.joint_load_filter_steps())) {}
 
-std::string StepMonitor::after_step(std::uint64_t step, double t0_s, const std::vector<double>& q_start,
-                                    const BodyState& state, const BodyIntegrator& integrator,
-                                    bool touched) {
+std::string StepMonitor::after_step(std::uint64_t step, double t0_s,
+                                    const std::vector<double>& q_start, const BodyState& state,
+                                    const BodyIntegrator& integrator, bool touched) {
   if (trace_ && step % trace_every_ == 0) record_sample(model_, t0_s, q_start, state, *trace_);
   if (touched) {
     for (std::size_t k = 0; k < loaded_.size(); ++k) {
-      peaks_[k].add(axial_joint_force(model_, q_start, state.reaction_N, static_cast<std::size_t>(loaded_[k])));
+      peaks_[k].add(axial_joint_force(model_, q_start, state.reaction_N,
+                                      static_cast<std::size_t>(loaded_[k])));
       peak_ = std::max(peak_, peaks_[k].peak());
     }
   }
@@ -309,8 +313,9 @@ std::string StepMonitor::after_step(std::uint64_t step, double t0_s, const std::
   const double separation = integrator.max_separation(state);
   max_separation_ = std::max(max_separation_, separation);
   if (separation > model_.max_joint_separation_m) {
-    return "joint constraint drift of " + std::to_string(separation) + " m at t = " +
-           std::to_string(state.t_s) + " s exceeds simulation.max_joint_separation_m = " +
+    return "joint constraint drift of " + std::to_string(separation) +
+           " m at t = " + std::to_string(state.t_s) +
+           " s exceeds simulation.max_joint_separation_m = " +
            std::to_string(model_.max_joint_separation_m) + " m";
   }
   return {};

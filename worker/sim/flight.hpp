@@ -34,30 +34,30 @@ Controls constant_controls(const BodyModel& model, double excitation);
 /// Time series recorded on request (simulate); empty vectors cost nothing.
 struct FlightTrace {
   std::vector<double> time_s;
-  std::vector<std::vector<double>> q;                  // per sample: 3 per segment
-  std::vector<std::vector<double>> joint_angle_rad;    // per sample: per joint
+  std::vector<std::vector<double>> q;                // per sample: 3 per segment
+  std::vector<std::vector<double>> joint_angle_rad;  // per sample: per joint
   std::vector<Vec2> com_m;
-  std::vector<std::vector<double>> activation;         // per sample: per muscle
-  std::vector<std::vector<double>> muscle_force_N;     // per sample: per muscle
-  std::vector<std::vector<double>> reaction_N;         // per sample: 2 per joint (on the parent)
-  std::vector<std::vector<double>> axial_N;            // per sample: per joint, compressive > 0
+  std::vector<std::vector<double>> activation;      // per sample: per muscle
+  std::vector<std::vector<double>> muscle_force_N;  // per sample: per muscle
+  std::vector<std::vector<double>> reaction_N;      // per sample: 2 per joint (on the parent)
+  std::vector<std::vector<double>> axial_N;         // per sample: per joint, compressive > 0
 };
 
 struct FlightOptions {
-  bool baumgarte = true;          // off only in tests that show the drift
-  FlightTrace* trace = nullptr;   // record a trace every model.trace_interval_s
+  bool baumgarte = true;         // off only in tests that show the drift
+  FlightTrace* trace = nullptr;  // record a trace every model.trace_interval_s
 };
 
 struct FlightOutcome {
   bool ok = false;
-  std::string error;                  // why not ok
-  bool touched_down = false;          // some body point crossed y = 0 going down
-  double first_contact_time_s = 0;    // first crossing, interpolated within the step
+  std::string error;                // why not ok
+  bool touched_down = false;        // some body point crossed y = 0 going down
+  double first_contact_time_s = 0;  // first crossing, interpolated within the step
   double first_contact_x_m = 0;
-  double distance_m = 0;              // J1 without sand: smallest x of any downward crossing
-  double effort = 0;                  // J2: (1/t_f) integral of sum a_i^2 dt
-  double peak_joint_load_N = 0;       // J3: largest axial compressive force at hip, knee, ankle
-                                      //     after the first contact
+  double distance_m = 0;         // J1 without sand: smallest x of any downward crossing
+  double effort = 0;             // J2: (1/t_f) integral of sum a_i^2 dt
+  double peak_joint_load_N = 0;  // J3: largest axial compressive force at hip, knee, ankle
+                                 //     after the first contact
   std::uint64_t steps = 0;
   double max_joint_separation_m = 0;  // largest constraint violation seen
   BodyState final_state;
@@ -78,9 +78,13 @@ class BodyIntegrator {
   bool evaluate(BodyState& state);
   /// Generalised forces (3 per segment) added to every derivative evaluation until changed, e.g.
   /// the sand's push on the body over one coupled step; nullptr for none. Not owned.
-  void set_external(const std::vector<double>* generalised_forces) { external_ = generalised_forces; }
+  void set_external(const std::vector<double>* generalised_forces) {
+    external_ = generalised_forces;
+  }
   /// The largest joint separation of the state (constraint drift).
-  double max_separation(const BodyState& state) const { return solver_.max_separation(state.q.data()); }
+  double max_separation(const BodyState& state) const {
+    return solver_.max_separation(state.q.data());
+  }
 
  private:
   bool derivative(double t_s, const std::vector<double>& y, std::vector<double>& dy,
@@ -93,8 +97,8 @@ class BodyIntegrator {
   bool baumgarte_;
   ConstraintSolver solver_;
   const std::vector<double>* external_ = nullptr;
-  std::size_t n_;  // dof
-  std::size_t na_; // muscles with activation dynamics, else 0
+  std::size_t n_;   // dof
+  std::size_t na_;  // muscles with activation dynamics, else 0
   std::vector<double> y_, k1_, k2_, k3_, k4_, tmp_;
   std::vector<double> applied_, qdd_, lambda_, theta_, theta_dot_, theta_rest_, activation_;
 };
@@ -119,7 +123,7 @@ class StepMonitor {
   const BodyModel& model_;
   FlightTrace* trace_;
   std::uint64_t trace_every_;
-  std::vector<int> loaded_;         // hip, knee, ankle
+  std::vector<int> loaded_;  // hip, knee, ankle
   std::vector<MovingPeak> peaks_;
   double peak_ = 0;
   double max_separation_ = 0;

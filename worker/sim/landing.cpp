@@ -79,12 +79,13 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
             const double rel_x = disk_vx - body_vx, rel_y = disk_vy - body_vy;
             const double approach = -(rel_x * nx + rel_y * ny);
             const double critical = 2.0 * std::sqrt(p.mass[i] * sand.body.stiffness_N_per_m);
-            const double f_n = std::max(
-                0.0, sand.body.stiffness_N_per_m * c.overlap_m + sand.body.damping_ratio * critical * approach);
+            const double f_n = std::max(0.0, sand.body.stiffness_N_per_m * c.overlap_m +
+                                                 sand.body.damping_ratio * critical * approach);
             // Regularised Coulomb friction: viscous below the slip that reaches the cap.
             const double tx = -ny, ty = nx;
             const double slip = rel_x * tx + rel_y * ty;
-            const double f_t = -std::copysign(std::min(sand.body.friction * f_n, critical * std::abs(slip)), slip);
+            const double f_t =
+                -std::copysign(std::min(sand.body.friction * f_n, critical * std::abs(slip)), slip);
             const double fx = f_n * nx + f_t * tx, fy = f_n * ny + f_t * ty;
             p.fx[i] += fx;
             p.fy[i] += fy;
@@ -127,8 +128,8 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
       if (low_y < sand.coupling_margin_m && t0 > 0) {
         // A quarter of the window behind the first touch, and never in front of a body part
         // trailing behind it (an arm swung back lands too).
-        const double rear = std::min(low_x - 0.25 * sand.block_length_m(),
-                                     body_rear - sand.window_rear_margin_m);
+        const double rear =
+            std::min(low_x - 0.25 * sand.block_length_m(), body_rear - sand.window_rear_margin_m);
         pit.emplace(sand, rear);
         if (profile) pit->world().enable_profiling();
         out.coupled_from_s = t0;

@@ -11,7 +11,9 @@ Vec2 rotate(double angle, const Vec2& v) {
   return {v.x * c - v.y * s, v.x * s + v.y * c};
 }
 
-Vec2 perp(const Vec2& v) { return {-v.y, v.x}; }
+Vec2 perp(const Vec2& v) {
+  return {-v.y, v.x};
+}
 
 }  // namespace
 
@@ -32,10 +34,11 @@ bool ConstraintSolver::accelerations(const double* q, const double* v, const dou
   for (std::size_t j = 0; j < nj; ++j) {
     const Joint& joint = joints[j];
     // A world joint's "lever" is its fixed world point: the parent terms below then vanish.
-    lever_parent_[j] = joint.parent == kWorld
-                           ? joint.parent_point_m
-                           : rotate(segments[joint.parent].rest_direction_rad + q[3 * joint.parent + 2],
-                                    joint.parent_point_m);
+    lever_parent_[j] =
+        joint.parent == kWorld
+            ? joint.parent_point_m
+            : rotate(segments[joint.parent].rest_direction_rad + q[3 * joint.parent + 2],
+                     joint.parent_point_m);
     lever_child_[j] = rotate(segments[joint.child].rest_direction_rad + q[3 * joint.child + 2],
                              joint.child_point_m);
   }
@@ -74,7 +77,8 @@ bool ConstraintSolver::accelerations(const double* q, const double* v, const dou
 
   // gamma - J M^-1 Q.
   const double alpha2 = baumgarte ? 2.0 * model_.baumgarte_alpha_per_s : 0.0;
-  const double beta_sq = baumgarte ? model_.baumgarte_beta_per_s * model_.baumgarte_beta_per_s : 0.0;
+  const double beta_sq =
+      baumgarte ? model_.baumgarte_beta_per_s * model_.baumgarte_beta_per_s : 0.0;
   for (std::size_t j = 0; j < nj; ++j) {
     const Joint& joint = joints[j];
     static constexpr double kAtRest[3] = {0, 0, 0};
@@ -151,10 +155,11 @@ double ConstraintSolver::max_separation(const double* q) const {
 
 double ConstraintSolver::separation(const double* q, std::size_t j) const {
   const Joint& joint = model_.joints[j];
-  const Vec2 a = joint.parent == kWorld
-                     ? joint.parent_point_m
-                     : world_point(model_.segments[joint.parent], &q[3 * joint.parent], joint.parent_point_m);
-  const Vec2 b = world_point(model_.segments[joint.child], &q[3 * joint.child], joint.child_point_m);
+  const Vec2 a = joint.parent == kWorld ? joint.parent_point_m
+                                        : world_point(model_.segments[joint.parent],
+                                                      &q[3 * joint.parent], joint.parent_point_m);
+  const Vec2 b =
+      world_point(model_.segments[joint.child], &q[3 * joint.child], joint.child_point_m);
   return std::hypot(a.x - b.x, a.y - b.y);
 }
 

@@ -44,11 +44,11 @@ class ConstraintSolver {
 
  private:
   const BodyModel& model_;
-  Eigen::MatrixXd schur_;               // J M^-1 J^T
-  Eigen::VectorXd rhs_;                 // gamma - J M^-1 Q, then lambda
+  Eigen::MatrixXd schur_;  // J M^-1 J^T
+  Eigen::VectorXd rhs_;    // gamma - J M^-1 Q, then lambda
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt_;
-  std::vector<Vec2> lever_parent_;      // u_j = R(phi_a) r_a
-  std::vector<Vec2> lever_child_;       // w_j = R(phi_b) r_b
+  std::vector<Vec2> lever_parent_;  // u_j = R(phi_a) r_a
+  std::vector<Vec2> lever_child_;   // w_j = R(phi_b) r_b
 };
 
 }  // namespace longjump::sim

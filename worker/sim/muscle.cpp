@@ -105,8 +105,7 @@ double passive_joint_torque(double theta_rad, double theta_dot_rad_per_s, double
   return tau;
 }
 
-double activation_rate(double excitation, double activation, double tau_act_s,
-                       double tau_deact_s) {
+double activation_rate(double excitation, double activation, double tau_act_s, double tau_deact_s) {
   const double tau = excitation > activation ? tau_act_s : tau_deact_s;
   return (excitation - activation) / tau;
 }

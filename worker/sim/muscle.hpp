@@ -22,18 +22,18 @@ namespace longjump::sim {
 
 /// Shape of the force-length and force-velocity curves; non-dimensional unless named.
 struct MuscleCurves {
-  double fl_width = 0.45;            // Thelen's gamma: F_l = exp(-(l/l_opt - 1)^2 / width)
-  double fv_hill_a = 0.25;           // Hill's a / F0 (curvature of the concentric hyperbola)
-  double v_max_lopt_per_s = 10.0;    // maximum shortening velocity, optimal lengths per second
-  double eccentric_plateau = 1.5;    // F_v as the lengthening velocity goes to infinity
+  double fl_width = 0.45;              // Thelen's gamma: F_l = exp(-(l/l_opt - 1)^2 / width)
+  double fv_hill_a = 0.25;             // Hill's a / F0 (curvature of the concentric hyperbola)
+  double v_max_lopt_per_s = 10.0;      // maximum shortening velocity, optimal lengths per second
+  double eccentric_plateau = 1.5;      // F_v as the lengthening velocity goes to infinity
   double eccentric_slope_ratio = 2.0;  // dF_v/dv just above 0 over dF_v/dv just below 0
 };
 
 struct MuscleParams {
-  double f_max_N = 0;        // maximum isometric force (PCSA x specific tension)
-  double l_opt_m = 0;        // optimal fibre length
-  double l_slack_m = 0;      // tendon slack length
-  double l_rest_m = 0;       // musculotendon length at the rest posture (l_opt + l_slack)
+  double f_max_N = 0;    // maximum isometric force (PCSA x specific tension)
+  double l_opt_m = 0;    // optimal fibre length
+  double l_slack_m = 0;  // tendon slack length
+  double l_rest_m = 0;   // musculotendon length at the rest posture (l_opt + l_slack)
 };
 
 /// Throws std::invalid_argument naming the first field outside its range: fl_width > 0,
@@ -56,14 +56,16 @@ double muscle_force(const MuscleParams& muscle, const MuscleCurves& curves, doub
 /// Musculotendon length (eq. 7) and lengthening velocity (eq. 8) of one muscle from its moment
 /// arms r_j (metres, one per joint) and the joint angles/velocities (rad, rad/s).
 double musculotendon_length(const MuscleParams& muscle, std::span<const double> moment_arms_m,
-                            std::span<const double> theta_rad, std::span<const double> theta_rest_rad);
+                            std::span<const double> theta_rad,
+                            std::span<const double> theta_rest_rad);
 double musculotendon_velocity(std::span<const double> moment_arms_m,
                               std::span<const double> theta_dot_rad_per_s);
 
 /// Passive joint torque (eq. 5), applied at both limits: -c theta_dot everywhere, plus
 /// k (limit - theta) beyond either limit (restoring toward the range).
 double passive_joint_torque(double theta_rad, double theta_dot_rad_per_s, double min_rad,
-                            double max_rad, double stiffness_Nm_per_rad, double damping_Nms_per_rad);
+                            double max_rad, double stiffness_Nm_per_rad,
+                            double damping_Nms_per_rad);
 
 /// First-order activation dynamics (Thelen / SCONE form): da/dt = (u - a) / tau with
 /// tau = tau_act when u > a, else tau_deact.

@@ -24,7 +24,8 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   SandModel m;
   m.mode = c.mode();
   positive("sand.min_radius_m", c.min_radius_m());
-  if (!(c.max_radius_m() >= c.min_radius_m())) fail("sand.max_radius_m", c.max_radius_m(), "at least sand.min_radius_m");
+  if (!(c.max_radius_m() >= c.min_radius_m()))
+    fail("sand.max_radius_m", c.max_radius_m(), "at least sand.min_radius_m");
   positive("sand.particle_density_kg_m3", c.particle_density_kg_m3());
   positive("sand.out_of_plane_depth_m", c.out_of_plane_depth_m());
   positive("sand.steps_per_contact", c.steps_per_contact());
@@ -39,9 +40,11 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
     fail("sand.window_lead_m", c.window_lead_m(), "0 or more and less than sand.window_length_m");
   }
   if (!(c.window_rear_margin_m() >= 0 && c.window_rear_margin_m() < c.window_length_m())) {
-    fail("sand.window_rear_margin_m", c.window_rear_margin_m(), "0 or more and less than sand.window_length_m");
+    fail("sand.window_rear_margin_m", c.window_rear_margin_m(),
+         "0 or more and less than sand.window_length_m");
   }
-  if (!(c.body_restitution() > 0 && c.body_restitution() <= 1)) fail("sand.body_restitution", c.body_restitution(), "more than 0 and at most 1");
+  if (!(c.body_restitution() > 0 && c.body_restitution() <= 1))
+    fail("sand.body_restitution", c.body_restitution(), "more than 0 and at most 1");
   if (!(c.body_friction() >= 0)) fail("sand.body_friction", c.body_friction(), "0 or more");
   if (!std::isfinite(c.pit_start_m())) fail("sand.pit_start_m", c.pit_start_m(), "a finite number");
 
@@ -93,8 +96,8 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   } catch (const std::invalid_argument& e) {
     throw ConfigError(std::string("sand: ") + e.what());
   }
-  m.columns = std::max<std::size_t>(
-      1, static_cast<std::size_t>(spec.length_m / (10 * spec.max_radius_m)));
+  m.columns =
+      std::max<std::size_t>(1, static_cast<std::size_t>(spec.length_m / (10 * spec.max_radius_m)));
   m.column_width_m = spec.length_m / static_cast<double>(m.columns);
   m.column_of.resize(m.block.particles.size());
   for (std::size_t i = 0; i < m.block.particles.size(); ++i) {

@@ -20,26 +20,26 @@ namespace longjump::sim {
 
 struct BodySandContact {
   double stiffness_N_per_m = 1e6;
-  double damping_ratio = 0.5;   // zeta from body_restitution
+  double damping_ratio = 0.5;  // zeta from body_restitution
   double friction = 0.6;
-  double width_scale = 15;      // body width / out-of-plane depth: slab forces to body forces
+  double width_scale = 15;  // body width / out-of-plane depth: slab forces to body forces
 };
 
 struct SandModel {
   v1::SandMode mode = v1::NONE;
   dem::ContactParams contact;
   BodySandContact body;
-  dem::SettledBed block;                  // x in [0, block length], y in [-depth, 0]
+  dem::SettledBed block;  // x in [0, block length], y in [-depth, 0]
   std::size_t columns = 1;
   double column_width_m = 0;
-  std::vector<std::uint32_t> column_of;   // block particle -> its block column
+  std::vector<std::uint32_t> column_of;  // block particle -> its block column
   double pit_start_m = 0;
-  double pit_length_m = 0;                // whole blocks (rounded up)
+  double pit_length_m = 0;  // whole blocks (rounded up)
   double window_lead_m = 0;
   double window_rear_margin_m = 0;
   double coupling_margin_m = 0;
   double escape_distance_m = 0;
-  double dt_s = 0;                        // the sand's step (also the coupled body's substep)
+  double dt_s = 0;  // the sand's step (also the coupled body's substep)
   double gravity_mps2 = 9.81;
 
   double block_length_m() const { return block.length_m; }

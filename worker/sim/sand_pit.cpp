@@ -43,7 +43,8 @@ long rear_column_for(const SandModel& m, double rear_x_m) {
 SandPit::SandPit(const SandModel& model, double rear_x_m)
     : model_(model),
       first_column_(rear_column_for(model, rear_x_m)),
-      world_(model.contact, model.gravity_mps2, {}, initial_particles(model, first_column_, members_)) {
+      world_(model.contact, model.gravity_mps2, {},
+             initial_particles(model, first_column_, members_)) {
   set_walls();
 }
 
@@ -101,7 +102,8 @@ std::size_t SandPit::follow(double body_front_x_m, double body_rear_x_m, double 
     std::vector<double> x, y;
     for (std::size_t i = 0; i < block.size(); ++i) {
       if (static_cast<long>(model_.column_of[i]) != b) continue;
-      x.push_back(model_.pit_start_m + static_cast<double>(tile) * model_.block_length_m() + block.x[i]);
+      x.push_back(model_.pit_start_m + static_cast<double>(tile) * model_.block_length_m() +
+                  block.x[i]);
       y.push_back(block.y[i]);
     }
     // Sand the athlete bulldozed forward may already lie where the column's settled place is:
@@ -113,7 +115,8 @@ std::size_t SandPit::follow(double body_front_x_m, double body_rear_x_m, double 
       if (!leaving[i]) occupied_to = std::max(occupied_to, p.x[i] + p.radius[i]);
     }
     double column_from = std::numeric_limits<double>::infinity();
-    for (std::size_t m = 0; m < ids.size(); ++m) column_from = std::min(column_from, x[m] - p.radius[ids[m]]);
+    for (std::size_t m = 0; m < ids.size(); ++m)
+      column_from = std::min(column_from, x[m] - p.radius[ids[m]]);
     const double shift = std::max(0.0, occupied_to - column_from);
     for (double& v : x) v += shift;
     world_.place(ids, x, y);

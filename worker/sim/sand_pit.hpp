@@ -52,7 +52,7 @@ class SandPit {
 
   // Declared before world_, whose construction fills them.
   const SandModel& model_;
-  long first_column_ = 0;                          // FLOATING: global index of the rear column
+  long first_column_ = 0;                            // FLOATING: global index of the rear column
   std::vector<std::vector<std::uint32_t>> members_;  // block column -> world particle indices
   dem::DemWorld world_;
   std::vector<SandSnapshot> marks_;

@@ -12,12 +12,12 @@ namespace longjump::sim::dem {
 
 struct CapsuleDiskContact {
   bool touching = false;
-  double overlap_m = 0;         // capsule radius + disk radius - distance to the segment line
-  double normal_x = 0;          // unit, from the capsule's axis toward the disk centre
+  double overlap_m = 0;  // capsule radius + disk radius - distance to the segment line
+  double normal_x = 0;   // unit, from the capsule's axis toward the disk centre
   double normal_y = 0;
-  double point_x = 0;           // closest point on the segment line a-b
+  double point_x = 0;  // closest point on the segment line a-b
   double point_y = 0;
-  double along = 0;             // its parameter in [0, 1] from a to b
+  double along = 0;  // its parameter in [0, 1] from a to b
 };
 
 inline CapsuleDiskContact capsule_disk_contact(double ax, double ay, double bx, double by,
@@ -26,7 +26,8 @@ inline CapsuleDiskContact capsule_disk_contact(double ax, double ay, double bx, 
   CapsuleDiskContact c;
   const double ex = bx - ax, ey = by - ay;
   const double length2 = ex * ex + ey * ey;
-  const double t = length2 > 0 ? std::clamp(((px - ax) * ex + (py - ay) * ey) / length2, 0.0, 1.0) : 0.0;
+  const double t =
+      length2 > 0 ? std::clamp(((px - ax) * ex + (py - ay) * ey) / length2, 0.0, 1.0) : 0.0;
   c.along = t;
   c.point_x = ax + t * ex;
   c.point_y = ay + t * ey;

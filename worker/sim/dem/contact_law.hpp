@@ -21,11 +21,11 @@
 namespace longjump::sim::dem {
 
 struct ContactParams {
-  double k_n_N_per_m = 0;          // normal stiffness (per unit out-of-plane depth folded in)
+  double k_n_N_per_m = 0;           // normal stiffness (per unit out-of-plane depth folded in)
   double k_t_over_k_n = 2.0 / 7.0;  // tangential stiffness ratio (2/7 gives equal periods)
-  double restitution = 0.4;        // normal coefficient of restitution, (0, 1]
-  double friction = 0.5;           // Coulomb coefficient mu
-  double rolling_friction = 0.2;   // mu_r, dimensionless (times r* gives a lever arm)
+  double restitution = 0.4;         // normal coefficient of restitution, (0, 1]
+  double friction = 0.5;            // Coulomb coefficient mu
+  double rolling_friction = 0.2;    // mu_r, dimensionless (times r* gives a lever arm)
 
   /// zeta of the normal dashpot for this restitution.
   double damping_ratio() const {

@@ -20,9 +20,9 @@ void check(bool ok, const std::string& field, double value, const std::string& a
 // The part of the law shared by disk-disk and disk-wall contacts. n points from particle i to
 // the other body; `rel_*` is the velocity of i's contact point relative to the other's.
 struct ContactForce {
-  double fx = 0, fy = 0;      // on i
-  double torque_i = 0;        // on i
-  double torque_other = 0;    // on the other body (a wall ignores it)
+  double fx = 0, fy = 0;    // on i
+  double torque_i = 0;      // on i
+  double torque_other = 0;  // on the other body (a wall ignores it)
   double normal_N = 0;
 };
 
@@ -68,7 +68,8 @@ void validate_contact_params(const ContactParams& p) {
         p.k_t_over_k_n, "more than 0 and at most 1");
   check(p.restitution > 0 && p.restitution <= 1, "sand.restitution", p.restitution,
         "more than 0 and at most 1");
-  check(p.friction >= 0 && std::isfinite(p.friction), "sand.friction", p.friction, "a finite number >= 0");
+  check(p.friction >= 0 && std::isfinite(p.friction), "sand.friction", p.friction,
+        "a finite number >= 0");
   check(p.rolling_friction >= 0 && std::isfinite(p.rolling_friction), "sand.rolling_friction",
         p.rolling_friction, "a finite number >= 0");
 }
@@ -154,7 +155,8 @@ void DemWorld::find_contacts() {
       ++history;
     }
     const bool forgotten = !forget_.empty() && (forget_[i] != 0 || (j < n && forget_[j] != 0));
-    if (!forgotten && history < previous_.size() && previous_[history].i == i && previous_[history].j == j) {
+    if (!forgotten && history < previous_.size() && previous_[history].i == i &&
+        previous_[history].j == j) {
       c.tangential_spring_m = previous_[history].tangential_spring_m;
     }
     contacts_.push_back(c);
@@ -181,8 +183,10 @@ void DemWorld::find_contacts() {
     for (const std::uint32_t j : neighbours_) add_contact(static_cast<std::uint32_t>(i), j);
     for (std::size_t w = 0; w < walls_.size(); ++w) {
       const Wall& wall = walls_[w];
-      const double dist = (p_.x[i] - wall.point_x) * wall.normal_x + (p_.y[i] - wall.point_y) * wall.normal_y;
-      if (dist < p_.radius[i] + skin_) add_contact(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n + w));
+      const double dist =
+          (p_.x[i] - wall.point_x) * wall.normal_x + (p_.y[i] - wall.point_y) * wall.normal_y;
+      if (dist < p_.radius[i] + skin_)
+        add_contact(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n + w));
     }
   }
   forget_.clear();
@@ -246,7 +250,8 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
       p_.torque[j] += f.torque_other;
     } else {
       const Wall& wall = walls_[c.j - n];
-      const double dist = (p_.x[i] - wall.point_x) * wall.normal_x + (p_.y[i] - wall.point_y) * wall.normal_y;
+      const double dist =
+          (p_.x[i] - wall.point_x) * wall.normal_x + (p_.y[i] - wall.point_y) * wall.normal_y;
       const double overlap = p_.radius[i] - dist;
       if (overlap <= 0) {
         c.tangential_spring_m = 0;
@@ -256,9 +261,9 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
       const double spin = p_.omega[i] * p_.radius[i];
       const double rel_x = p_.vx[i] - spin * ny;
       const double rel_y = p_.vy[i] + spin * nx;
-      const ContactForce f = contact_force(params_, nx, ny, overlap, rel_x, rel_y, p_.omega[i],
-                                           p_.radius[i], 0.0, p_.radius[i], p_.mass[i],
-                                           p_.inertia[i], dt, c.tangential_spring_m);
+      const ContactForce f =
+          contact_force(params_, nx, ny, overlap, rel_x, rel_y, p_.omega[i], p_.radius[i], 0.0,
+                        p_.radius[i], p_.mass[i], p_.inertia[i], dt, c.tangential_spring_m);
       p_.fx[i] += f.fx;
       p_.fy[i] += f.fy;
       p_.torque[i] += f.torque_i;
@@ -312,7 +317,8 @@ void DemWorld::step(double dt, const std::function<void(Particles&)>& external) 
   ++steps_;
   if (profiling_) {
     const double total = std::chrono::duration<double>(Clock::now() - started).count();
-    timings_.integration_s += total - (timings_.contact_search_s + timings_.contact_forces_s - before);
+    timings_.integration_s +=
+        total - (timings_.contact_search_s + timings_.contact_forces_s - before);
   }
 }
 
@@ -342,7 +348,8 @@ double DemWorld::elastic_energy_J() const {
       overlap = p_.radius[c.i] + p_.radius[c.j] - std::sqrt(dx * dx + dy * dy);
     } else {
       const Wall& w = walls_[c.j - n];
-      overlap = p_.radius[c.i] - ((p_.x[c.i] - w.point_x) * w.normal_x + (p_.y[c.i] - w.point_y) * w.normal_y);
+      overlap = p_.radius[c.i] -
+                ((p_.x[c.i] - w.point_x) * w.normal_x + (p_.y[c.i] - w.point_y) * w.normal_y);
     }
     if (overlap > 0) e += 0.5 * params_.k_n_N_per_m * overlap * overlap;
     e += 0.5 * k_t * c.tangential_spring_m * c.tangential_spring_m;

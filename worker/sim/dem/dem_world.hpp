@@ -23,13 +23,13 @@ namespace longjump::sim::dem {
 
 /// Particle state, one entry per disk in every array.
 struct Particles {
-  std::vector<double> x, y;              // centre (m)
-  std::vector<double> vx, vy;            // velocity (m/s)
-  std::vector<double> omega;             // angular velocity (rad/s, counter-clockwise)
-  std::vector<double> fx, fy, torque;    // force (N) and torque (N m) of the last evaluation
-  std::vector<double> radius;            // (m)
-  std::vector<double> mass;              // (kg): density x pi r^2 x out-of-plane depth
-  std::vector<double> inertia;           // (kg m^2): m r^2 / 2
+  std::vector<double> x, y;            // centre (m)
+  std::vector<double> vx, vy;          // velocity (m/s)
+  std::vector<double> omega;           // angular velocity (rad/s, counter-clockwise)
+  std::vector<double> fx, fy, torque;  // force (N) and torque (N m) of the last evaluation
+  std::vector<double> radius;          // (m)
+  std::vector<double> mass;            // (kg): density x pi r^2 x out-of-plane depth
+  std::vector<double> inertia;         // (kg m^2): m r^2 / 2
 
   std::size_t size() const { return x.size(); }
   /// Appends a disk at rest.
@@ -81,8 +81,10 @@ class DemWorld {
     const auto clamp_cell = [](double v, std::size_t n) {
       return v <= 0 ? std::size_t{0} : std::min(n - 1, static_cast<std::size_t>(v));
     };
-    const std::size_t cx0 = clamp_cell((x0 - grid_x0_) / cell_, nx_), cx1 = clamp_cell((x1 - grid_x0_) / cell_, nx_);
-    const std::size_t cy0 = clamp_cell((y0 - grid_y0_) / cell_, ny_), cy1 = clamp_cell((y1 - grid_y0_) / cell_, ny_);
+    const std::size_t cx0 = clamp_cell((x0 - grid_x0_) / cell_, nx_),
+                      cx1 = clamp_cell((x1 - grid_x0_) / cell_, nx_);
+    const std::size_t cy0 = clamp_cell((y0 - grid_y0_) / cell_, ny_),
+                      cy1 = clamp_cell((y1 - grid_y0_) / cell_, ny_);
     for (std::size_t cy = cy0; cy <= cy1; ++cy) {
       for (std::size_t cx = cx0; cx <= cx1; ++cx) {
         const std::size_t c = cy * nx_ + cx;
@@ -109,8 +111,8 @@ class DemWorld {
   }
 
   double kinetic_energy_J() const;
-  double potential_energy_J() const;   // gravity, zero at y = 0
-  double elastic_energy_J() const;     // normal and tangential springs of the current contacts
+  double potential_energy_J() const;  // gravity, zero at y = 0
+  double elastic_energy_J() const;    // normal and tangential springs of the current contacts
   std::uint64_t steps() const { return steps_; }
   /// Starts accumulating timings (off by default: a clock read costs little, but nothing).
   void enable_profiling() { profiling_ = true; }
@@ -130,14 +132,14 @@ class DemWorld {
   std::vector<Contact> previous_;
   // Cell grid (rebuilt each step): particles of cell c are sorted_[start_[c] .. start_[c+1]).
   std::vector<std::uint32_t> cell_of_, start_, sorted_, fill_;
-  std::vector<std::uint32_t> neighbours_;  // candidates of one particle, sorted by index
+  std::vector<std::uint32_t> neighbours_;             // candidates of one particle, sorted by index
   std::vector<double> old_fx_, old_fy_, old_torque_;  // forces of the previous evaluation
   std::uint64_t steps_ = 0;
   std::uint64_t contact_evaluations_ = 0;
   bool forces_valid_ = false;
   bool rebuild_ = true;
-  double skin_ = 0;                          // Verlet skin (m)
-  std::vector<double> x_ref_, y_ref_;        // positions at the last rebuild
+  double skin_ = 0;                    // Verlet skin (m)
+  std::vector<double> x_ref_, y_ref_;  // positions at the last rebuild
   std::size_t active_ = 0;
   bool profiling_ = false;
   DemTimings timings_;

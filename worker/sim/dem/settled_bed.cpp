@@ -18,7 +18,8 @@ constexpr double kExpectedPacking = 0.82;
 
 double max_speed(const Particles& p) {
   double v2 = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) v2 = std::max(v2, p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    v2 = std::max(v2, p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
   return std::sqrt(v2);
 }
 
@@ -63,13 +64,15 @@ SettledBed settle_bed(const BedSpec& spec) {
   const double spacing = 2.2 * r_max;
   const auto columns = static_cast<std::size_t>((spec.length_m - 2 * r_max) / spacing) + 1;
   const double mean_r = 0.5 * (spec.min_radius_m + spec.max_radius_m);
-  const double needed = kOverfill * spec.length_m * spec.depth_m * kExpectedPacking / (kPi * mean_r * mean_r);
+  const double needed =
+      kOverfill * spec.length_m * spec.depth_m * kExpectedPacking / (kPi * mean_r * mean_r);
   const auto rows = static_cast<std::size_t>(needed / static_cast<double>(columns)) + 1;
 
   Particles p;
   for (std::size_t row = 0; row < rows; ++row) {
     for (std::size_t col = 0; col < columns; ++col) {
-      const double r = spec.min_radius_m + (spec.max_radius_m - spec.min_radius_m) * rng.uniform01();
+      const double r =
+          spec.min_radius_m + (spec.max_radius_m - spec.min_radius_m) * rng.uniform01();
       const double jitter = (rng.uniform01() - 0.5) * 0.2 * r_max;
       const double x = r_max + spacing * static_cast<double>(col) + jitter;
       const double y = -spec.depth_m + r_max + spacing * static_cast<double>(row);
@@ -96,7 +99,8 @@ SettledBed settle_bed(const BedSpec& spec) {
   const Particles& settled = stiff.particles();
   Particles kept;
   for (std::size_t i = 0; i < settled.size(); ++i) {
-    if (settled.y[i] + settled.radius[i] <= 0) kept.add(settled.x[i], settled.y[i], settled.radius[i], settled.mass[i]);
+    if (settled.y[i] + settled.radius[i] <= 0)
+      kept.add(settled.x[i], settled.y[i], settled.radius[i], settled.mass[i]);
   }
   DemWorld cut(spec.contact, spec.gravity_mps2, box, std::move(kept));
   settle(cut, dt, spec.final_settle_time_s, spec.settle_speed_mps, bed);
@@ -111,7 +115,8 @@ SettledBed settle_bed(const BedSpec& spec) {
 double packing_fraction(const Particles& p, double x0, double x1, double y0, double y1) {
   double area = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.x[i] >= x0 && p.x[i] <= x1 && p.y[i] >= y0 && p.y[i] <= y1) area += kPi * p.radius[i] * p.radius[i];
+    if (p.x[i] >= x0 && p.x[i] <= x1 && p.y[i] >= y0 && p.y[i] <= y1)
+      area += kPi * p.radius[i] * p.radius[i];
   }
   return area / ((x1 - x0) * (y1 - y0));
 }

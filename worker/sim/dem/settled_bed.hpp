@@ -14,17 +14,17 @@
 namespace longjump::sim::dem {
 
 struct BedSpec {
-  double length_m = 0.5;              // along x, from x = 0
-  double depth_m = 0.3;               // the bed fills y in [-depth, 0]
+  double length_m = 0.5;  // along x, from x = 0
+  double depth_m = 0.3;   // the bed fills y in [-depth, 0]
   double min_radius_m = 0.004;
   double max_radius_m = 0.006;
   double particle_density_kg_m3 = 2650;
   double out_of_plane_depth_m = 0.01;  // disks are cylinders of this length
   ContactParams contact;
   double gravity_mps2 = 9.81;
-  double dt_s = 0;                    // 0: t_c / 20 of the lightest pair
-  double settle_time_limit_s = 2.0;   // at most this much settling
-  double settle_speed_mps = 0.005;    // settled when every disk is slower
+  double dt_s = 0;                   // 0: t_c / 20 of the lightest pair
+  double settle_time_limit_s = 2.0;  // at most this much settling
+  double settle_speed_mps = 0.005;   // settled when every disk is slower
   std::uint64_t seed = 1;
   // Friction while pouring: a raked, compacted pit is denser than loose frictional disks settle
   // to by themselves. The cut bed then settles again with the real friction.
@@ -36,12 +36,12 @@ struct BedSpec {
 };
 
 struct SettledBed {
-  Particles particles;       // x in [0, length], y in [-depth, 0] (centres; tops below 0)
+  Particles particles;  // x in [0, length], y in [-depth, 0] (centres; tops below 0)
   double length_m = 0;
   double depth_m = 0;
   double settle_time_s = 0;  // simulated time the settling took
   std::uint64_t steps = 0;
-  bool settled = false;      // reached settle_speed_mps within the time limit
+  bool settled = false;  // reached settle_speed_mps within the time limit
 };
 
 /// The mass of a disk of radius r under the spec (density x pi r^2 x out-of-plane depth).
