@@ -4,6 +4,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(longjump_sim STATIC
   sim/activation_spline.cpp
   sim/benchmark_problems.cpp
+  sim/capsule_push.cpp
   sim/dem/dem_world.cpp
   sim/dem/settled_bed.cpp
   sim/body_model.cpp

@@ -11,3 +11,8 @@ gtest_discover_tests(test_landing TEST_FILTER "LandingLong.*" PROPERTIES LABELS 
 longjump_test(test_quick_run LABEL integration SOURCES test_quick_run.cpp LIBS)
 target_compile_definitions(test_quick_run PRIVATE LONGJUMP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_quick_run longjump-master longjump-worker)
+
+add_executable(test_drag test_drag.cpp)
+target_link_libraries(test_drag PRIVATE longjump_sim GTest::gtest GTest::gtest_main)
+longjump_target_warnings(test_drag)
+gtest_discover_tests(test_drag PROPERTIES LABELS simulation DISCOVERY_TIMEOUT 60)

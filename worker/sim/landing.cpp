@@ -6,7 +6,7 @@
 #include <limits>
 #include <optional>
 
-#include "worker/sim/dem/capsule_contact.hpp"
+#include "worker/sim/capsule_push.hpp"
 
 namespace longjump::sim {
 namespace {
@@ -58,51 +58,24 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
       const double* qs = &q_start[3 * s];
       const double* vs = &v_start[3 * s];
       const Capsule cap = capsule_at(seg, qs, vs, tau);
-      const double reach = seg.capsule_radius_m + max_disk_radius;
-      const double com_x = qs[0] + vs[0] * tau, com_y = qs[1] + vs[1] * tau;
-      const double omega = vs[2];
-      pit->world().for_each_near(
-          std::min(cap.ax, cap.bx) - reach, std::min(cap.ay, cap.by) - reach,
-          std::max(cap.ax, cap.bx) + reach, std::max(cap.ay, cap.by) + reach, [&](std::uint32_t i) {
-            const dem::CapsuleDiskContact c = dem::capsule_disk_contact(
-                cap.ax, cap.ay, cap.bx, cap.by, seg.capsule_radius_m, p.x[i], p.y[i], p.radius[i]);
-            if (!c.touching) return;
-            ++out.contacts;
-            const double nx = c.normal_x, ny = c.normal_y;
-            // The contact point on the capsule's surface, and both bodies' velocities there.
-            const double px = c.point_x + nx * seg.capsule_radius_m;
-            const double py = c.point_y + ny * seg.capsule_radius_m;
-            const double body_vx = vs[0] - omega * (py - com_y);
-            const double body_vy = vs[1] + omega * (px - com_x);
-            const double disk_vx = p.vx[i] + p.omega[i] * p.radius[i] * ny;
-            const double disk_vy = p.vy[i] - p.omega[i] * p.radius[i] * nx;
-            const double rel_x = disk_vx - body_vx, rel_y = disk_vy - body_vy;
-            const double approach = -(rel_x * nx + rel_y * ny);
-            const double critical = 2.0 * std::sqrt(p.mass[i] * sand.body.stiffness_N_per_m);
-            const double f_n = std::max(0.0, sand.body.stiffness_N_per_m * c.overlap_m +
-                                                 sand.body.damping_ratio * critical * approach);
-            // Regularised Coulomb friction: viscous below the slip that reaches the cap.
-            const double tx = -ny, ty = nx;
-            const double slip = rel_x * tx + rel_y * ty;
-            const double f_t =
-                -std::copysign(std::min(sand.body.friction * f_n, critical * std::abs(slip)), slip);
-            const double fx = f_n * nx + f_t * tx, fy = f_n * ny + f_t * ty;
-            p.fx[i] += fx;
-            p.fy[i] += fy;
-            p.torque[i] -= p.radius[i] * f_t;
-            const double scale = sand.body.width_scale;
-            external[3 * s] -= scale * fx;
-            external[3 * s + 1] -= scale * fy;
-            external[3 * s + 2] -= scale * ((px - com_x) * fy - (py - com_y) * fx);
-            if (!out.touched_sand) {  // evaluations come in time order: the first is the earliest
-              out.first_contact_time_s = t0 + tau;
-              out.first_contact_x_m = px;
-              out.touched_sand = true;
-            }
-            out.distance_m = std::min(out.distance_m, px);
-          });
+      const CapsuleMotion motion{cap.ax, cap.ay, cap.bx, cap.by, seg.capsule_radius_m,
+                                 qs[0] + vs[0] * tau, qs[1] + vs[1] * tau, vs[0], vs[1], vs[2]};
+      const CapsulePush f = push_sand(pit->world(), p, sand.body, max_disk_radius, motion);
+      if (f.contacts == 0) continue;
+      out.contacts += f.contacts;
+      const double scale = sand.body.width_scale;
+      external[3 * s] += scale * f.fx_N;
+      external[3 * s + 1] += scale * f.fy_N;
+      external[3 * s + 2] += scale * f.torque_Nm;
+      if (!out.touched_sand) {  // evaluations come in time order: the first is the earliest
+        out.first_contact_time_s = t0 + tau;
+        out.first_contact_x_m = f.min_contact_x_m;
+        out.touched_sand = true;
+      }
+      out.distance_m = std::min(out.distance_m, f.min_contact_x_m);
     }
   };
+
 
   for (std::uint64_t step = 0; step < total_steps; ++step) {
     t0 = state.t_s;
