@@ -14,13 +14,13 @@
 namespace longjump::sim {
 namespace {
 
-constexpr double kSpeed = 8.0;          // m/s, forward
-constexpr double kDepth = 0.04;         // axis depth below the surface once in the sand (m)
-constexpr double kLength = 0.3;         // capsule axis length (m)
-constexpr double kRadius = 0.05;        // capsule radius (m)
-constexpr double kStartX = 5.0;         // axis rear end at t = 0 (m)
-constexpr double kDuration = 0.25;      // s: 2 m of sand
-constexpr double kBin = 0.05;           // s: drag history bins
+constexpr double kSpeed = 8.0;      // m/s, forward
+constexpr double kDepth = 0.04;     // axis depth below the surface once in the sand (m)
+constexpr double kLength = 0.3;     // capsule axis length (m)
+constexpr double kRadius = 0.05;    // capsule radius (m)
+constexpr double kStartX = 5.0;     // axis rear end at t = 0 (m)
+constexpr double kDuration = 0.25;  // s: 2 m of sand
+constexpr double kBin = 0.05;       // s: drag history bins
 
 struct Drag {
   std::vector<double> drag_N;  // mean horizontal resistance per bin
@@ -59,7 +59,8 @@ Drag drag(const SandModel& model) {
     const double x0 = kStartX + kSpeed * t;
     const CapsuleMotion m{x0, y, x0 + kLength, y, kRadius, x0 + kLength / 2, y, kSpeed, vy, 0.0};
     CapsulePush push;
-    pit.world().step(dt, [&](dem::Particles& p) { push = push_sand(pit.world(), p, model.body, max_r, m); });
+    pit.world().step(
+        dt, [&](dem::Particles& p) { push = push_sand(pit.world(), p, model.body, max_r, m); });
     if (push.contacts > 0) {
       out.mark_x_m = touched ? std::min(out.mark_x_m, push.min_contact_x_m) : push.min_contact_x_m;
       touched = true;

@@ -14,8 +14,8 @@ CapsulePush push_sand(const dem::DemWorld& world, dem::Particles& p, const BodyS
   world.for_each_near(
       std::min(m.ax, m.bx) - reach, std::min(m.ay, m.by) - reach, std::max(m.ax, m.bx) + reach,
       std::max(m.ay, m.by) + reach, [&](std::uint32_t i) {
-        const dem::CapsuleDiskContact c =
-            dem::capsule_disk_contact(m.ax, m.ay, m.bx, m.by, m.radius_m, p.x[i], p.y[i], p.radius[i]);
+        const dem::CapsuleDiskContact c = dem::capsule_disk_contact(
+            m.ax, m.ay, m.bx, m.by, m.radius_m, p.x[i], p.y[i], p.radius[i]);
         if (!c.touching) return;
         const double nx = c.normal_x, ny = c.normal_y;
         // The contact point on the capsule's surface, and both bodies' velocities there.
@@ -28,11 +28,12 @@ CapsulePush push_sand(const dem::DemWorld& world, dem::Particles& p, const BodyS
         const double rel_x = disk_vx - body_vx, rel_y = disk_vy - body_vy;
         const double approach = -(rel_x * nx + rel_y * ny);
         const double critical = 2.0 * std::sqrt(p.mass[i] * law.stiffness_N_per_m);
-        const double f_n =
-            std::max(0.0, law.stiffness_N_per_m * c.overlap_m + law.damping_ratio * critical * approach);
+        const double f_n = std::max(
+            0.0, law.stiffness_N_per_m * c.overlap_m + law.damping_ratio * critical * approach);
         const double tx = -ny, ty = nx;
         const double slip = rel_x * tx + rel_y * ty;
-        const double f_t = -std::copysign(std::min(law.friction * f_n, critical * std::abs(slip)), slip);
+        const double f_t =
+            -std::copysign(std::min(law.friction * f_n, critical * std::abs(slip)), slip);
         const double fx = f_n * nx + f_t * tx, fy = f_n * ny + f_t * ty;
         p.fx[i] += fx;
         p.fy[i] += fy;

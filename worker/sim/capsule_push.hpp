@@ -20,14 +20,14 @@ namespace longjump::sim {
 struct CapsuleMotion {
   double ax = 0, ay = 0, bx = 0, by = 0;  // axis end points (m)
   double radius_m = 0;
-  double com_x = 0, com_y = 0;            // the point its velocity and torque refer to
-  double vx = 0, vy = 0, omega = 0;       // velocity of that point, angular velocity
+  double com_x = 0, com_y = 0;       // the point its velocity and torque refer to
+  double vx = 0, vy = 0, omega = 0;  // velocity of that point, angular velocity
 };
 
 /// What the sand did to the capsule (slab forces, before any width scaling).
 struct CapsulePush {
   double fx_N = 0, fy_N = 0;
-  double torque_Nm = 0;        // about (com_x, com_y)
+  double torque_Nm = 0;  // about (com_x, com_y)
   std::size_t contacts = 0;
   double min_contact_x_m = 0;  // valid when contacts > 0
 };

@@ -58,8 +58,16 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
       const double* qs = &q_start[3 * s];
       const double* vs = &v_start[3 * s];
       const Capsule cap = capsule_at(seg, qs, vs, tau);
-      const CapsuleMotion motion{cap.ax, cap.ay, cap.bx, cap.by, seg.capsule_radius_m,
-                                 qs[0] + vs[0] * tau, qs[1] + vs[1] * tau, vs[0], vs[1], vs[2]};
+      const CapsuleMotion motion{cap.ax,
+                                 cap.ay,
+                                 cap.bx,
+                                 cap.by,
+                                 seg.capsule_radius_m,
+                                 qs[0] + vs[0] * tau,
+                                 qs[1] + vs[1] * tau,
+                                 vs[0],
+                                 vs[1],
+                                 vs[2]};
       const CapsulePush f = push_sand(pit->world(), p, sand.body, max_disk_radius, motion);
       if (f.contacts == 0) continue;
       out.contacts += f.contacts;
@@ -75,7 +83,6 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
       out.distance_m = std::min(out.distance_m, f.min_contact_x_m);
     }
   };
-
 
   for (std::uint64_t step = 0; step < total_steps; ++step) {
     t0 = state.t_s;
