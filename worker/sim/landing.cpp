@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 
@@ -84,6 +85,8 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
     }
   };
 
+  const std::function<void(dem::Particles&)> push_fn(push);  // built once, not per sand step
+
   for (std::uint64_t step = 0; step < total_steps; ++step) {
     t0 = state.t_s;
     std::copy(state.q.begin(), state.q.end(), q_start.begin());
@@ -122,7 +125,7 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
       evaluations = 0;
       for (std::size_t k = 0; k < n_sub; ++k) {
         tau = static_cast<double>(k + 1) * dt_sand;
-        pit->world().step(dt_sand, push);
+        pit->world().step(dt_sand, push_fn);
       }
       out.sand_steps += n_sub;
       out.particle_steps += n_sub * pit->world().particles().size();

@@ -26,15 +26,17 @@ struct ContactForce {
   double normal_N = 0;
 };
 
-inline ContactForce contact_force(const ContactParams& p, double nx, double ny, double overlap,
-                                  double rel_x, double rel_y, double omega_rel, double r_i,
-                                  double r_other, double r_star, double m_star, double i_star,
-                                  double dt, double& xi) {
+// `zeta` is p.damping_ratio(), computed once per world: a log and a square root per contact
+// would cost a fifth of the force loop.
+inline ContactForce contact_force(const ContactParams& p, double zeta, double nx, double ny,
+                                  double overlap, double rel_x, double rel_y, double omega_rel,
+                                  double r_i, double r_other, double r_star, double m_star,
+                                  double i_star, double dt, double& xi) {
   ContactForce out;
   const double tx = -ny, ty = nx;
   const double u_n = rel_x * nx + rel_y * ny;  // approach speed
   const double u_t = rel_x * tx + rel_y * ty;
-  const double f_n = p.k_n_N_per_m * overlap + p.damping_N_s_per_m(m_star) * u_n;
+  const double f_n = p.k_n_N_per_m * overlap + 2.0 * zeta * std::sqrt(m_star * p.k_n_N_per_m) * u_n;
   const double k_t = p.k_t_over_k_n * p.k_n_N_per_m;
   xi += u_t * dt;
   double f_t = -k_t * xi;
@@ -92,6 +94,7 @@ DemWorld::DemWorld(const ContactParams& params, double gravity_mps2, std::vector
                    Particles particles)
     : params_(params), gravity_(gravity_mps2), walls_(std::move(walls)), p_(std::move(particles)) {
   validate_contact_params(params_);
+  zeta_ = params_.damping_ratio();
   // A quarter of the smallest radius: a rebuild every few tens of steps at sand speeds, and few
   // candidates that do not touch.
   double min_r = std::numeric_limits<double>::infinity();
@@ -239,7 +242,7 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
       const double m_star = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
       const double i_star = p_.inertia[i] * p_.inertia[j] / (p_.inertia[i] + p_.inertia[j]);
       const double r_star = p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]);
-      const ContactForce f = contact_force(params_, nx, ny, overlap, rel_x, rel_y,
+      const ContactForce f = contact_force(params_, zeta_, nx, ny, overlap, rel_x, rel_y,
                                            p_.omega[i] - p_.omega[j], p_.radius[i], p_.radius[j],
                                            r_star, m_star, i_star, dt, c.tangential_spring_m);
       p_.fx[i] += f.fx;
@@ -262,8 +265,8 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
       const double rel_x = p_.vx[i] - spin * ny;
       const double rel_y = p_.vy[i] + spin * nx;
       const ContactForce f =
-          contact_force(params_, nx, ny, overlap, rel_x, rel_y, p_.omega[i], p_.radius[i], 0.0,
-                        p_.radius[i], p_.mass[i], p_.inertia[i], dt, c.tangential_spring_m);
+          contact_force(params_, zeta_, nx, ny, overlap, rel_x, rel_y, p_.omega[i], p_.radius[i],
+                        0.0, p_.radius[i], p_.mass[i], p_.inertia[i], dt, c.tangential_spring_m);
       p_.fx[i] += f.fx;
       p_.fy[i] += f.fy;
       p_.torque[i] += f.torque_i;

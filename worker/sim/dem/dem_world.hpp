@@ -125,6 +125,7 @@ class DemWorld {
   void compute_forces(double dt_s, const std::function<void(Particles&)>& external);
 
   ContactParams params_;
+  double zeta_ = 0;  // params_.damping_ratio()
   double gravity_;
   std::vector<Wall> walls_;
   Particles p_;
