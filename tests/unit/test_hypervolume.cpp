@@ -13,22 +13,14 @@
 
 #include "common/rng.hpp"
 #include "master/spea2/hypervolume.hpp"
+#include "tests/unit/expect_invalid.hpp"
 
 namespace longjump::spea2 {
 namespace {
 
 using Points = std::vector<std::vector<double>>;
 
-template <class F>
-void expect_invalid(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one mentioning \"" << needle << "\"";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
-        << "message \"" << e.what() << "\" does not mention \"" << needle << "\"";
-  }
-}
+using testing_support::expect_invalid;
 
 // ---- 2-D -----------------------------------------------------------------------------------
 

@@ -11,6 +11,7 @@
 
 #include "common/rng.hpp"
 #include "master/spea2/spea2.hpp"
+#include "tests/unit/expect_invalid.hpp"
 
 namespace longjump::spea2 {
 namespace {
@@ -23,17 +24,7 @@ std::vector<Candidate> valid_candidates(const std::vector<Objectives>& points) {
   return out;
 }
 
-// Runs `f`, which must throw std::invalid_argument whose message contains `needle`.
-template <class F>
-void expect_invalid(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one mentioning \"" << needle << "\"";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
-        << "message \"" << e.what() << "\" does not mention \"" << needle << "\"";
-  }
-}
+using testing_support::expect_invalid;
 
 // ---- dominance ----------------------------------------------------------------------------
 

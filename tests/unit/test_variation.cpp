@@ -17,20 +17,12 @@
 #include "common/genome.hpp"
 #include "common/rng.hpp"
 #include "master/spea2/spea2.hpp"
+#include "tests/unit/expect_invalid.hpp"
 
 namespace longjump::spea2 {
 namespace {
 
-template <class F>
-void expect_invalid(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one mentioning \"" << needle << "\"";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
-        << "message \"" << e.what() << "\" does not mention \"" << needle << "\"";
-  }
-}
+using testing_support::expect_invalid;
 
 // |count - n p| within 5 standard deviations of Binomial(n, p).
 void expect_binomial(std::size_t count, std::size_t n, double p, const char* what) {
