@@ -35,14 +35,11 @@ class CollectFirstError : public pb::io::ErrorCollector {
 
 [[noreturn]] void fail(const std::string& field, const std::string& value,
                        const std::string& allowed) {
-  throw ConfigError(field + " = " + value + " is not allowed (allowed: " + allowed + ")");
+  fail_field(field, value, allowed);
 }
 
 std::string format_double(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
+  return field_value_text(v);
 }
 
 template <typename T>
@@ -201,6 +198,30 @@ double parse_mutation_rate(const std::string& text) {
 }
 
 }  // namespace
+
+void fail_field(const std::string& field, const std::string& value, const std::string& allowed) {
+  throw ConfigError(field + " = " + value + " is not allowed (allowed: " + allowed + ")");
+}
+
+std::string field_value_text(double value) {
+  std::ostringstream s;
+  s.precision(17);
+  s << value;
+  return s.str();
+}
+
+void require_positive(const std::string& field, double v) {
+  if (!(v > 0) || !std::isfinite(v)) fail_field(field, field_value_text(v), "a finite number > 0");
+}
+
+void require_non_negative(const std::string& field, double v) {
+  if (!(v >= 0) || !std::isfinite(v))
+    fail_field(field, field_value_text(v), "a finite number >= 0");
+}
+
+void require_finite(const std::string& field, double v) {
+  if (!std::isfinite(v)) fail_field(field, field_value_text(v), "a finite number");
+}
 
 RunConfig parse_textproto(std::string_view text, std::string_view source) {
   RunConfig config;

@@ -27,6 +27,16 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Throws the ConfigError every bad field gets: "FIELD = VALUE is not allowed (allowed: ...)".
+[[noreturn]] void fail_field(const std::string& field, const std::string& value,
+                             const std::string& allowed);
+/// A number as the messages show it: every digit needed to read it back.
+std::string field_value_text(double value);
+/// Checks shared by the model builders; each throws via fail_field naming the field.
+void require_positive(const std::string& field, double value);      // finite and > 0
+void require_non_negative(const std::string& field, double value);  // finite and >= 0
+void require_finite(const std::string& field, double value);
+
 /// Parses protobuf text format. `source` names the text in errors (a file name, "preset quick").
 /// Throws ConfigError with line and column for syntax errors and unknown fields.
 RunConfig parse_textproto(std::string_view text, std::string_view source);

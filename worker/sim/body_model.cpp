@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <numbers>
-#include <sstream>
 
 namespace longjump::sim {
 namespace {
@@ -11,26 +10,11 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 [[noreturn]] void fail(const std::string& field, const std::string& value,
                        const std::string& allowed) {
-  throw ConfigError(field + " = " + value + " is not allowed (allowed: " + allowed + ")");
+  fail_field(field, value, allowed);
 }
 
 std::string text(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-void require_positive(const std::string& field, double v) {
-  if (!(v > 0) || !std::isfinite(v)) fail(field, text(v), "a finite number > 0");
-}
-
-void require_non_negative(const std::string& field, double v) {
-  if (!(v >= 0) || !std::isfinite(v)) fail(field, text(v), "a finite number >= 0");
-}
-
-void require_finite(const std::string& field, double v) {
-  if (!std::isfinite(v)) fail(field, text(v), "a finite number");
+  return field_value_text(v);
 }
 
 Vec2 point_of(const std::string& field, const google::protobuf::RepeatedField<double>& p) {

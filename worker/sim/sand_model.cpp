@@ -1,20 +1,12 @@
 #include "worker/sim/sand_model.hpp"
 
 #include <cmath>
-#include <sstream>
 
 namespace longjump::sim {
 namespace {
 
 [[noreturn]] void fail(const std::string& field, double value, const std::string& allowed) {
-  std::ostringstream text;
-  text.precision(17);
-  text << field << " = " << value << " is not allowed (allowed: " << allowed << ")";
-  throw ConfigError(text.str());
-}
-
-void positive(const std::string& field, double v) {
-  if (!(v > 0) || !std::isfinite(v)) fail(field, v, "a finite number > 0");
+  fail_field(field, field_value_text(value), allowed);
 }
 
 }  // namespace
@@ -23,19 +15,19 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   const v1::SandConfig& c = effective.sand();
   SandModel m;
   m.mode = c.mode();
-  positive("sand.min_radius_m", c.min_radius_m());
+  require_positive("sand.min_radius_m", c.min_radius_m());
   if (!(c.max_radius_m() >= c.min_radius_m()))
     fail("sand.max_radius_m", c.max_radius_m(), "at least sand.min_radius_m");
-  positive("sand.particle_density_kg_m3", c.particle_density_kg_m3());
-  positive("sand.out_of_plane_depth_m", c.out_of_plane_depth_m());
-  positive("sand.steps_per_contact", c.steps_per_contact());
-  positive("sand.pit_depth_m", c.pit_depth_m());
-  positive("sand.pit_length_m", c.pit_length_m());
-  positive("sand.window_length_m", c.window_length_m());
-  positive("sand.body_stiffness_N_per_m", c.body_stiffness_n_per_m());
-  positive("sand.body_width_m", c.body_width_m());
-  positive("sand.coupling_margin_m", c.coupling_margin_m());
-  positive("sand.escape_distance_m", c.escape_distance_m());
+  require_positive("sand.particle_density_kg_m3", c.particle_density_kg_m3());
+  require_positive("sand.out_of_plane_depth_m", c.out_of_plane_depth_m());
+  require_positive("sand.steps_per_contact", c.steps_per_contact());
+  require_positive("sand.pit_depth_m", c.pit_depth_m());
+  require_positive("sand.pit_length_m", c.pit_length_m());
+  require_positive("sand.window_length_m", c.window_length_m());
+  require_positive("sand.body_stiffness_N_per_m", c.body_stiffness_n_per_m());
+  require_positive("sand.body_width_m", c.body_width_m());
+  require_positive("sand.coupling_margin_m", c.coupling_margin_m());
+  require_positive("sand.escape_distance_m", c.escape_distance_m());
   if (!(c.window_lead_m() >= 0 && c.window_lead_m() < c.window_length_m())) {
     fail("sand.window_lead_m", c.window_lead_m(), "0 or more and less than sand.window_length_m");
   }
