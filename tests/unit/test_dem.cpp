@@ -115,9 +115,14 @@ TEST(Dem, EnergyIsConservedWithoutDampingAndFriction) {
 
 // A disk released on an incline of angle theta: it rolls at (2/3) g sin(theta) while
 // tan(theta) <= 3 mu, and slides at g (sin(theta) - mu cos(theta)) beyond.
-double incline_acceleration(double theta, double mu) {
+struct Incline {
+  double acceleration_mps2 = 0;  // along the slope, once the contact has settled
+  double travel_m = 0;           // down the slope over the same time
+};
+
+Incline release_on_incline(double theta, double mu, double rolling = 0.0) {
   const double g = 9.81;
-  const ContactParams p = params(0.4, mu);
+  const ContactParams p = params(0.4, mu, rolling);
   // The incline's surface through the origin; the disk rests on it (static overlap).
   const double nx = -std::sin(theta), ny = std::cos(theta);
   const double overlap = kMass * g * std::cos(theta) / p.k_n_N_per_m;
@@ -132,9 +137,17 @@ double incline_acceleration(double theta, double mu) {
   };
   for (int i = 0; i < 2000; ++i) world.step(dt);
   const double v0 = speed();
+  const double x0 = world.particles().x[0], y0 = world.particles().y[0];
   const int steps = 20000;
   for (int i = 0; i < steps; ++i) world.step(dt);
-  return (speed() - v0) / (steps * dt);
+  Incline out;
+  out.acceleration_mps2 = (speed() - v0) / (steps * dt);
+  out.travel_m = (world.particles().x[0] - x0) * down_x + (world.particles().y[0] - y0) * down_y;
+  return out;
+}
+
+double incline_acceleration(double theta, double mu, double rolling = 0.0) {
+  return release_on_incline(theta, mu, rolling).acceleration_mps2;
 }
 
 TEST(Dem, DiskRollsDownAnInclineAtTwoThirdsGSinTheta) {
@@ -152,6 +165,78 @@ TEST(Dem, DiskSlidesBeyondThePureRollingLimit) {
   const double mu = 0.2;  // tan(40 deg) = 0.84 > 3 mu = 0.6
   const double expected = 9.81 * (std::sin(theta) - mu * std::cos(theta));
   EXPECT_NEAR(incline_acceleration(theta, mu), expected, 0.005 * expected);
+}
+
+// Rolling resistance against a wall: the lever arm is the disk's radius, so the torque it holds is
+// at most mu_r r N. The disk stays put while tan(theta) <= mu_r (a torque that only opposed the
+// spin could not hold it: it would creep), and beyond it rolls at (2/3) g (sin - mu_r cos).
+TEST(Dem, RollingResistanceHoldsADiskBelowItsAngleAndSlowsItAbove) {
+  const double mu_r = 0.2;  // holds up to atan(0.2) = 11.3 deg
+  for (const double degrees : {5.0, 11.0}) {
+    // Held: it moves no more than its contact springs stretch, about a micrometre (a torque
+    // that only opposed the spin would let it creep at r omega = 2 g sin(theta) dt: 0.03 to
+    // 0.06 mm over this time).
+    const Incline held = release_on_incline(degrees * std::numbers::pi / 180, 0.5, mu_r);
+    EXPECT_LT(std::abs(held.travel_m), 1e-6) << degrees << " deg";
+    EXPECT_NEAR(held.acceleration_mps2, 0.0, 1e-3) << degrees << " deg";
+  }
+  for (const double degrees : {15.0, 25.0}) {
+    const double theta = degrees * std::numbers::pi / 180;
+    const double expected = 2.0 / 3.0 * 9.81 * (std::sin(theta) - mu_r * std::cos(theta));
+    EXPECT_NEAR(incline_acceleration(theta, 0.5, mu_r), expected, 0.005 * expected)
+        << degrees << " deg";
+  }
+}
+
+// A wall may be a stretch of its line: past an open end a disk feels nothing; past an end with
+// a corner it is pushed away from the corner point, along the line from it to the centre.
+TEST(Dem, WallStretchesEndOpenOrAtACorner) {
+  const Wall open{0, 0, 0, 1, -1.0, 0.0, false, false};  // floor y = 0 for x in [0, 1]
+  const Wall cornered{0, 0, 0, 1, -1.0, 0.0, true, true};
+  double d = 0, nx = 0, ny = 0;
+  ASSERT_TRUE(wall_gap(open, 0.5, 0.003, 0.005, d, nx, ny));  // over the stretch
+  EXPECT_DOUBLE_EQ(d, 0.003);
+  EXPECT_DOUBLE_EQ(ny, 1.0);
+  EXPECT_FALSE(wall_gap(open, -0.002, 0.003, 0.005, d, nx, ny));    // beyond an open end
+  ASSERT_TRUE(wall_gap(cornered, -0.003, 0.004, 0.01, d, nx, ny));  // beyond the corner at x = 0
+  EXPECT_NEAR(d, 0.005, 1e-15);
+  EXPECT_NEAR(nx, -0.6, 1e-15);
+  EXPECT_NEAR(ny, 0.8, 1e-15);
+  EXPECT_FALSE(wall_gap(cornered, -0.003, 0.004, 0.005, d, nx, ny));  // out of reach
+  // Behind the stretch (below the floor) the distance is negative: pushed back up, not through.
+  ASSERT_TRUE(wall_gap(open, 0.5, -0.001, 0.005, d, nx, ny));
+  EXPECT_DOUBLE_EQ(d, -0.001);
+
+  // A disk dropped onto the corner of a step bounces off along the corner's normal.
+  Particles particles;
+  particles.add(-0.6 * (kRadius + 1e-4), 0.8 * (kRadius + 1e-4), kRadius, kMass);
+  particles.vx[0] = 0.6;
+  particles.vy[0] = -0.8;
+  DemWorld world(params(1.0, 0.0), 0.0, {cornered}, particles);
+  const double dt = params(1.0, 0.0).contact_duration_s(kMass) / 50;
+  for (int i = 0; i < 200; ++i) world.step(dt);
+  EXPECT_NEAR(world.particles().vx[0], -0.6, 1e-6);
+  EXPECT_NEAR(world.particles().vy[0], 0.8, 1e-6);
+}
+
+// A frozen disk is a fixed obstacle: gravity and the disk resting on it leave it in place, and
+// the resting disk settles at the static overlap m g / k_n on it. Thawed, it falls again.
+TEST(Dem, FrozenDiskHoldsItsPlaceAndCarriesALoad) {
+  const ContactParams p = params(0.4, 0.5);
+  Particles particles;
+  particles.add(0.0, 0.0, kRadius, kMass);
+  particles.add(0.0, 2 * kRadius + 1e-4, kRadius, kMass);
+  DemWorld world(p, 9.81, {}, particles);
+  world.set_frozen({0}, true);
+  const double dt = p.contact_duration_s(kMass) / 50;
+  for (int i = 0; i < 50000; ++i) world.step(dt);
+  EXPECT_EQ(world.particles().x[0], 0.0);
+  EXPECT_EQ(world.particles().y[0], 0.0);
+  const double overlap = 2 * kRadius - world.particles().y[1];
+  EXPECT_NEAR(overlap, kMass * 9.81 / p.k_n_N_per_m, 1e-3 * kMass * 9.81 / p.k_n_N_per_m);
+  world.set_frozen({0}, false);
+  for (int i = 0; i < 100; ++i) world.step(dt);
+  EXPECT_LT(world.particles().vy[0], 0.0);
 }
 
 TEST(Dem, RunsAreBitIdentical) {

@@ -9,8 +9,13 @@
 // speed (the force is not clipped at zero, so the closed form holds).
 // Tangential: the spring xi accumulates the tangential slip velocity; f_t = -k_t xi, and when
 // |f_t| > mu f_n the spring is shortened to the cap (sliding).
-// Rolling: M_r = -mu_r r* f_n sign(omega_rel) with r* = r_i r_j / (r_i + r_j), limited so that
-// it cannot reverse the relative rotation within one step (no chatter).
+// Rolling: each disk of a contact feels a torque against its own rotation while in the contact,
+// an elastic-plastic spring (k_r = k_t r^2) capped at mu_r r f_n, r that disk's radius (Zhou et
+// al. 1999's rolling friction; the spring holds a static torque, so heaps do not creep). It acts
+// on each disk's own spin, not the pair's relative spin: with the relative spin, a cluster of
+// disks can still roll as one, and 2-D heaps stay below 32 degrees whatever mu_r (measured
+// here; tests/sand/test_column_collapse.cpp). The price is that the torque is not objective: a
+// pair spinning rigidly in empty space would be slowed, which a pit of sand never does.
 //
 // Must never: allocate, branch on anything but the contact's own numbers, or do I/O.
 #pragma once
@@ -25,7 +30,7 @@ struct ContactParams {
   double k_t_over_k_n = 2.0 / 7.0;  // tangential stiffness ratio (2/7 gives equal periods)
   double restitution = 0.4;         // normal coefficient of restitution, (0, 1]
   double friction = 0.5;            // Coulomb coefficient mu
-  double rolling_friction = 0.2;    // mu_r, dimensionless (times r* gives a lever arm)
+  double rolling_friction = 0.2;    // mu_r, dimensionless (times the radius gives a lever arm)
 
   /// zeta of the normal dashpot for this restitution.
   double damping_ratio() const {

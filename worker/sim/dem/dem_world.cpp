@@ -17,6 +17,35 @@ void check(bool ok, const std::string& field, double value, const std::string& a
   }
 }
 
+// The rolling spring's dashpot, as a fraction of critical for the disk's inertia: enough to stop
+// a held disk ringing (Ai et al. 2011 use 0.3).
+constexpr double kRollingDampingRatio = 0.3;
+
+// One disk's side of a contact: its radius and spin, and its rolling spring's constants (k_t r^2
+// and its dashpot, computed once per disk: a square root per contact would cost a tenth of the
+// force loop). A wall's radius is 0: no torque, no rolling.
+struct Body {
+  double radius = 0, omega = 0;
+  double rolling_stiffness = 0;  // N m/rad
+  double rolling_damping = 0;    // N m s/rad
+};
+
+// Rolling resistance on one disk of one contact: an elastic-plastic spring on the disk's rotation
+// while in the contact, k_r = k_t r^2, holding at most mu_r r f_n (Zhou et al. 1999's rolling
+// friction, made a spring so that it holds a static torque: a torque that only opposed the
+// current spin would let a heap creep at a rate set by dt). Returns the torque on the disk.
+inline double rolling_torque(const ContactParams& p, double f_n, const Body& b, double dt,
+                             double& theta) {
+  theta += b.omega * dt;
+  const double cap = p.rolling_friction * b.radius * std::max(f_n, 0.0);
+  const double elastic = -b.rolling_stiffness * theta;
+  if (std::abs(elastic) > cap) {
+    theta = std::copysign(cap, theta) / b.rolling_stiffness;  // it yields: it holds the cap
+    return std::copysign(cap, elastic);
+  }
+  return elastic - b.rolling_damping * b.omega;
+}
+
 // The part of the law shared by disk-disk and disk-wall contacts. n points from particle i to
 // the other body; `rel_*` is the velocity of i's contact point relative to the other's.
 struct ContactForce {
@@ -29,15 +58,15 @@ struct ContactForce {
 // `zeta` is p.damping_ratio(), computed once per world: a log and a square root per contact
 // would cost a fifth of the force loop.
 inline ContactForce contact_force(const ContactParams& p, double zeta, double nx, double ny,
-                                  double overlap, double rel_x, double rel_y, double omega_rel,
-                                  double r_i, double r_other, double r_star, double m_star,
-                                  double i_star, double dt, double& xi) {
+                                  double overlap, double rel_x, double rel_y, const Body& i,
+                                  const Body& other, double m_star, double dt, Contact& c) {
   ContactForce out;
   const double tx = -ny, ty = nx;
   const double u_n = rel_x * nx + rel_y * ny;  // approach speed
   const double u_t = rel_x * tx + rel_y * ty;
   const double f_n = p.k_n_N_per_m * overlap + 2.0 * zeta * std::sqrt(m_star * p.k_n_N_per_m) * u_n;
   const double k_t = p.k_t_over_k_n * p.k_n_N_per_m;
+  double& xi = c.tangential_spring_m;
   xi += u_t * dt;
   double f_t = -k_t * xi;
   const double cap = p.friction * std::max(f_n, 0.0);
@@ -48,20 +77,38 @@ inline ContactForce contact_force(const ContactParams& p, double zeta, double nx
   out.normal_N = f_n;
   out.fx = -f_n * nx + f_t * tx;
   out.fy = -f_n * ny + f_t * ty;
-  out.torque_i = r_i * f_t;
-  out.torque_other = r_other * f_t;
-  if (p.rolling_friction > 0 && omega_rel != 0) {
-    // Constant rolling torque, but never more than stops the relative rotation in this step.
-    const double rolling = std::min(p.rolling_friction * r_star * std::max(f_n, 0.0),
-                                    i_star * std::abs(omega_rel) / dt);
-    const double signed_rolling = std::copysign(rolling, omega_rel);
-    out.torque_i -= signed_rolling;
-    out.torque_other += signed_rolling;
+  out.torque_i = i.radius * f_t;
+  out.torque_other = other.radius * f_t;
+  if (p.rolling_friction > 0) {
+    out.torque_i += rolling_torque(p, f_n, i, dt, c.rolling_i_rad);
+    if (other.radius > 0) out.torque_other += rolling_torque(p, f_n, other, dt, c.rolling_j_rad);
   }
   return out;
 }
 
 }  // namespace
+
+bool wall_gap(const Wall& wall, double x, double y, double reach, double& distance_m, double& dir_x,
+              double& dir_y) {
+  const double rx = x - wall.point_x, ry = y - wall.point_y;
+  const double along = -rx * wall.normal_y + ry * wall.normal_x;
+  if (along >= wall.from_m && along <= wall.to_m) {
+    distance_m = rx * wall.normal_x + ry * wall.normal_y;
+    dir_x = wall.normal_x;
+    dir_y = wall.normal_y;
+    return distance_m < reach;
+  }
+  const bool before = along < wall.from_m;
+  if (!(before ? wall.corner_at_from : wall.corner_at_to)) return false;
+  const double end = before ? wall.from_m : wall.to_m;
+  const double dx = rx + end * wall.normal_y, dy = ry - end * wall.normal_x;  // centre - end
+  const double d = std::sqrt(dx * dx + dy * dy);
+  if (!(d < reach) || d == 0) return false;
+  distance_m = d;
+  dir_x = dx / d;
+  dir_y = dy / d;
+  return true;
+}
 
 void validate_contact_params(const ContactParams& p) {
   check(p.k_n_N_per_m > 0 && std::isfinite(p.k_n_N_per_m), "sand.normal_stiffness_N_per_m",
@@ -95,6 +142,18 @@ DemWorld::DemWorld(const ContactParams& params, double gravity_mps2, std::vector
     : params_(params), gravity_(gravity_mps2), walls_(std::move(walls)), p_(std::move(particles)) {
   validate_contact_params(params_);
   zeta_ = params_.damping_ratio();
+  inv_mass_.resize(p_.size());
+  inv_inertia_.resize(p_.size());
+  rolling_stiffness_.resize(p_.size());
+  rolling_damping_.resize(p_.size());
+  const double k_t = params_.k_t_over_k_n * params_.k_n_N_per_m;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    inv_mass_[i] = 1.0 / p_.mass[i];
+    inv_inertia_[i] = 1.0 / p_.inertia[i];
+    rolling_stiffness_[i] = k_t * p_.radius[i] * p_.radius[i];
+    rolling_damping_[i] =
+        2.0 * kRollingDampingRatio * std::sqrt(p_.inertia[i] * rolling_stiffness_[i]);
+  }
   // A quarter of the smallest radius: a rebuild every few tens of steps at sand speeds, and few
   // candidates that do not touch.
   double min_r = std::numeric_limits<double>::infinity();
@@ -152,7 +211,7 @@ void DemWorld::find_contacts() {
 
   std::size_t history = 0;  // merge cursor into previous_ (both sorted by (i, j))
   const auto add_contact = [&](std::uint32_t i, std::uint32_t j) {
-    Contact c{i, j, 0.0};
+    Contact c{i, j};
     while (history < previous_.size() &&
            (previous_[history].i < i || (previous_[history].i == i && previous_[history].j < j))) {
       ++history;
@@ -161,6 +220,8 @@ void DemWorld::find_contacts() {
     if (!forgotten && history < previous_.size() && previous_[history].i == i &&
         previous_[history].j == j) {
       c.tangential_spring_m = previous_[history].tangential_spring_m;
+      c.rolling_i_rad = previous_[history].rolling_i_rad;
+      c.rolling_j_rad = previous_[history].rolling_j_rad;
     }
     contacts_.push_back(c);
   };
@@ -175,7 +236,7 @@ void DemWorld::find_contacts() {
         const std::size_t cell_index = yy * nx + xx;
         for (std::uint32_t k = start_[cell_index]; k < start_[cell_index + 1]; ++k) {
           const std::uint32_t j = sorted_[k];
-          if (j <= i) continue;
+          if (j <= i || (inv_mass_[i] == 0 && inv_mass_[j] == 0)) continue;
           const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
           const double reach = p_.radius[i] + p_.radius[j] + skin_;
           if (dx * dx + dy * dy < reach * reach) neighbours_.push_back(j);
@@ -185,10 +246,8 @@ void DemWorld::find_contacts() {
     std::sort(neighbours_.begin(), neighbours_.end());
     for (const std::uint32_t j : neighbours_) add_contact(static_cast<std::uint32_t>(i), j);
     for (std::size_t w = 0; w < walls_.size(); ++w) {
-      const Wall& wall = walls_[w];
-      const double dist =
-          (p_.x[i] - wall.point_x) * wall.normal_x + (p_.y[i] - wall.point_y) * wall.normal_y;
-      if (dist < p_.radius[i] + skin_)
+      double dist = 0, dir_x = 0, dir_y = 0;
+      if (wall_gap(walls_[w], p_.x[i], p_.y[i], p_.radius[i] + skin_, dist, dir_x, dir_y))
         add_contact(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n + w));
     }
   }
@@ -212,6 +271,17 @@ void DemWorld::place(const std::vector<std::uint32_t>& indices, const std::vecto
   rebuild_ = true;
 }
 
+void DemWorld::set_frozen(const std::vector<std::uint32_t>& indices, bool frozen) {
+  for (const std::uint32_t i : indices) {
+    inv_mass_[i] = frozen ? 0.0 : 1.0 / p_.mass[i];
+    inv_inertia_[i] = frozen ? 0.0 : 1.0 / p_.inertia[i];
+    if (frozen) p_.vx[i] = p_.vy[i] = p_.omega[i] = 0;
+  }
+  // Pairs of frozen particles are left out of the contact list: a thaw must find them again.
+  rebuild_ = true;
+  forces_valid_ = false;
+}
+
 void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& external) {
   using Clock = std::chrono::steady_clock;
   const auto started = profiling_ ? Clock::now() : Clock::time_point{};
@@ -232,7 +302,7 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
       const double d = std::sqrt(dx * dx + dy * dy);
       const double overlap = p_.radius[i] + p_.radius[j] - d;
       if (overlap <= 0 || d == 0) {
-        c.tangential_spring_m = 0;  // a candidate apart: its spring is gone
+        c = Contact{c.i, c.j};  // a candidate apart: its springs are gone
         continue;
       }
       const double nx = dx / d, ny = dy / d;
@@ -240,11 +310,10 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
       const double rel_x = p_.vx[i] - p_.vx[j] - spin * ny;
       const double rel_y = p_.vy[i] - p_.vy[j] + spin * nx;
       const double m_star = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
-      const double i_star = p_.inertia[i] * p_.inertia[j] / (p_.inertia[i] + p_.inertia[j]);
-      const double r_star = p_.radius[i] * p_.radius[j] / (p_.radius[i] + p_.radius[j]);
-      const ContactForce f = contact_force(params_, zeta_, nx, ny, overlap, rel_x, rel_y,
-                                           p_.omega[i] - p_.omega[j], p_.radius[i], p_.radius[j],
-                                           r_star, m_star, i_star, dt, c.tangential_spring_m);
+      const ContactForce f = contact_force(
+          params_, zeta_, nx, ny, overlap, rel_x, rel_y,
+          {p_.radius[i], p_.omega[i], rolling_stiffness_[i], rolling_damping_[i]},
+          {p_.radius[j], p_.omega[j], rolling_stiffness_[j], rolling_damping_[j]}, m_star, dt, c);
       p_.fx[i] += f.fx;
       p_.fy[i] += f.fy;
       p_.torque[i] += f.torque_i;
@@ -252,21 +321,22 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
       p_.fy[j] -= f.fy;
       p_.torque[j] += f.torque_other;
     } else {
-      const Wall& wall = walls_[c.j - n];
-      const double dist =
-          (p_.x[i] - wall.point_x) * wall.normal_x + (p_.y[i] - wall.point_y) * wall.normal_y;
+      double dist = 0, dir_x = 0, dir_y = 0;
+      const bool facing =
+          wall_gap(walls_[c.j - n], p_.x[i], p_.y[i], p_.radius[i], dist, dir_x, dir_y);
       const double overlap = p_.radius[i] - dist;
-      if (overlap <= 0) {
-        c.tangential_spring_m = 0;
+      if (!facing || overlap <= 0) {
+        c = Contact{c.i, c.j};
         continue;
       }
-      const double nx = -wall.normal_x, ny = -wall.normal_y;
+      const double nx = -dir_x, ny = -dir_y;
       const double spin = p_.omega[i] * p_.radius[i];
       const double rel_x = p_.vx[i] - spin * ny;
       const double rel_y = p_.vy[i] + spin * nx;
       const ContactForce f =
-          contact_force(params_, zeta_, nx, ny, overlap, rel_x, rel_y, p_.omega[i], p_.radius[i],
-                        0.0, p_.radius[i], p_.mass[i], p_.inertia[i], dt, c.tangential_spring_m);
+          contact_force(params_, zeta_, nx, ny, overlap, rel_x, rel_y,
+                        {p_.radius[i], p_.omega[i], rolling_stiffness_[i], rolling_damping_[i]},
+                        Body{}, p_.mass[i], dt, c);
       p_.fx[i] += f.fx;
       p_.fy[i] += f.fy;
       p_.torque[i] += f.torque_i;
@@ -298,8 +368,8 @@ void DemWorld::step(double dt, const std::function<void(Particles&)>& external) 
   // a prediction of the end-of-step velocity rather than the half-step one, which would lag the
   // damping by half a step and bias the restitution.
   for (std::size_t i = 0; i < n; ++i) {
-    const double half = 0.5 * dt / p_.mass[i];
-    const double half_rot = 0.5 * dt / p_.inertia[i];
+    const double half = 0.5 * dt * inv_mass_[i];
+    const double half_rot = 0.5 * dt * inv_inertia_[i];
     p_.vx[i] += half * p_.fx[i];
     p_.vy[i] += half * p_.fy[i];
     p_.omega[i] += half_rot * p_.torque[i];
@@ -312,10 +382,10 @@ void DemWorld::step(double dt, const std::function<void(Particles&)>& external) 
   compute_forces(dt, external);
   // Correct the prediction: v_end = v_half + dt/2 a_new.
   for (std::size_t i = 0; i < n; ++i) {
-    const double half = 0.5 * dt / p_.mass[i];
+    const double half = 0.5 * dt * inv_mass_[i];
     p_.vx[i] += half * (p_.fx[i] - old_fx_[i]);
     p_.vy[i] += half * (p_.fy[i] - old_fy_[i]);
-    p_.omega[i] += 0.5 * dt * (p_.torque[i] - old_torque_[i]) / p_.inertia[i];
+    p_.omega[i] += 0.5 * dt * inv_inertia_[i] * (p_.torque[i] - old_torque_[i]);
   }
   ++steps_;
   if (profiling_) {
@@ -350,12 +420,16 @@ double DemWorld::elastic_energy_J() const {
       const double dx = p_.x[c.j] - p_.x[c.i], dy = p_.y[c.j] - p_.y[c.i];
       overlap = p_.radius[c.i] + p_.radius[c.j] - std::sqrt(dx * dx + dy * dy);
     } else {
-      const Wall& w = walls_[c.j - n];
-      overlap = p_.radius[c.i] -
-                ((p_.x[c.i] - w.point_x) * w.normal_x + (p_.y[c.i] - w.point_y) * w.normal_y);
+      double dist = 0, dir_x = 0, dir_y = 0;
+      if (wall_gap(walls_[c.j - n], p_.x[c.i], p_.y[c.i], p_.radius[c.i], dist, dir_x, dir_y))
+        overlap = p_.radius[c.i] - dist;
     }
     if (overlap > 0) e += 0.5 * params_.k_n_N_per_m * overlap * overlap;
     e += 0.5 * k_t * c.tangential_spring_m * c.tangential_spring_m;
+    const double r_i = p_.radius[c.i], r_j = c.j < n ? p_.radius[c.j] : 0.0;
+    e += 0.5 * k_t *
+         (r_i * r_i * c.rolling_i_rad * c.rolling_i_rad +
+          r_j * r_j * c.rolling_j_rad * c.rolling_j_rad);
   }
   return e;
 }

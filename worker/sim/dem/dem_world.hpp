@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "worker/sim/dem/contact_law.hpp"
@@ -38,16 +39,33 @@ struct Particles {
 
 /// A wall: the half-plane {p : (p - point) . normal >= 0} is free space; disks overlapping its
 /// boundary line are pushed back along `normal` (unit length).
+/// A wall: the line through `point` whose unit `normal` points into the sand, or a stretch of it.
+/// Along the tangent t = (-normal_y, normal_x), measured from `point`, the wall spans [from_m,
+/// to_m] (the whole line by default). An end with a corner pushes a disk beyond it away from the
+/// end point; an open end just stops, for a corner that a neighbouring wall owns (one corner, one
+/// force).
 struct Wall {
   double point_x = 0, point_y = 0;
   double normal_x = 0, normal_y = 1;
+  double from_m = -std::numeric_limits<double>::infinity();
+  double to_m = std::numeric_limits<double>::infinity();
+  bool corner_at_from = false, corner_at_to = false;
 };
+
+/// Where a disk centred at (x, y) meets the wall: false if it lies beyond an open end or farther
+/// than `reach` from the wall; else the distance from the wall (signed, negative behind it, along
+/// the stretch; from the end point, at a corner) and the unit direction from the wall to the
+/// centre.
+bool wall_gap(const Wall& wall, double x, double y, double reach, double& distance_m, double& dir_x,
+              double& dir_y);
 
 /// One active contact. `j` < particle count: another disk; otherwise wall `j - count`.
 struct Contact {
   std::uint32_t i = 0;
   std::uint32_t j = 0;
   double tangential_spring_m = 0;  // xi: accumulated tangential displacement
+  double rolling_i_rad = 0;        // i's rotation while in this contact (capped)
+  double rolling_j_rad = 0;        // j's (unused for a wall)
 };
 
 /// Where a step's time goes, accumulated when profiling is on (wall seconds; never in results).
@@ -98,6 +116,12 @@ class DemWorld {
   void place(const std::vector<std::uint32_t>& indices, const std::vector<double>& x,
              const std::vector<double>& y);
 
+  /// Frozen particles keep their place (infinite mass) while the others still push on them: the
+  /// settled sand just beyond the floating window's front, holding its ragged face as the pit's
+  /// sand would. Freezing stops a particle; contacts between two frozen ones are not evaluated.
+  void set_frozen(const std::vector<std::uint32_t>& indices, bool frozen);
+  bool frozen(std::size_t i) const { return inv_mass_[i] == 0; }
+
   const Particles& particles() const { return p_; }
   Particles& mutable_particles() { return p_; }
   /// The contact candidates (touching or within the skin), sorted by (i, j).
@@ -147,6 +171,8 @@ class DemWorld {
   // The grid of the last contact search.
   double grid_x0_ = 0, grid_y0_ = 0, cell_ = 1;
   std::size_t nx_ = 0, ny_ = 0;
+  std::vector<double> inv_mass_, inv_inertia_;               // 0 for a frozen particle
+  std::vector<double> rolling_stiffness_, rolling_damping_;  // per disk: k_t r^2, its dashpot
   std::vector<std::uint8_t> forget_;  // per particle: drop its contact history at the next search
 };
 
