@@ -165,14 +165,14 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!sand->has_tangential_stiffness_ratio()) sand->set_tangential_stiffness_ratio(2.0 / 7.0);
   if (!sand->has_restitution()) sand->set_restitution(0.4);
   if (!sand->has_friction()) sand->set_friction(0.5);
-  if (!sand->has_rolling_friction()) sand->set_rolling_friction(0.2);
+  if (!sand->has_rolling_friction()) sand->set_rolling_friction(0.22);
   if (!sand->has_pour_friction()) sand->set_pour_friction(0.1);
   if (!sand->has_steps_per_contact()) sand->set_steps_per_contact(20);
   if (!sand->has_pit_depth_m()) sand->set_pit_depth_m(0.3);
   if (!sand->has_pit_start_m()) sand->set_pit_start_m(2.5);
   if (!sand->has_pit_length_m()) sand->set_pit_length_m(9.0);
-  if (!sand->has_window_length_m()) sand->set_window_length_m(2.5);
-  if (!sand->has_window_lead_m()) sand->set_window_lead_m(0.8);
+  if (!sand->has_window_length_m()) sand->set_window_length_m(3.5);
+  if (!sand->has_window_lead_m()) sand->set_window_lead_m(1.2);
   if (!sand->has_window_rear_margin_m()) sand->set_window_rear_margin_m(0.3);
   if (!sand->has_bed_seed()) sand->set_bed_seed(1);
   if (!sand->has_settle_time_limit_s()) sand->set_settle_time_limit_s(2.0);
@@ -182,7 +182,7 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!sand->has_body_friction()) sand->set_body_friction(0.6);
   if (!sand->has_body_width_m()) sand->set_body_width_m(0.3);
   if (!sand->has_coupling_margin_m()) sand->set_coupling_margin_m(0.05);
-  if (!sand->has_escape_distance_m()) sand->set_escape_distance_m(3.0);
+  if (!sand->has_escape_distance_m()) sand->set_escape_distance_m(10.0);
 }
 
 // Parses a mutation rate "1/L" or a decimal in [0, 1]; returns NaN for "1/L".

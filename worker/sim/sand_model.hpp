@@ -29,6 +29,7 @@ struct SandModel {
   v1::SandMode mode = v1::NONE;
   dem::ContactParams contact;
   BodySandContact body;
+  dem::BedSpec bed_spec;  // what the block is settled from (its length is the window's)
   dem::SettledBed block;  // x in [0, block length], y in [-depth, 0]
   std::size_t columns = 1;
   double column_width_m = 0;

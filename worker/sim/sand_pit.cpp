@@ -45,7 +45,14 @@ SandPit::SandPit(const SandModel& model, double rear_x_m)
       first_column_(rear_column_for(model, rear_x_m)),
       world_(model.contact, model.gravity_mps2, {},
              initial_particles(model, first_column_, members_)) {
+  if (model_.mode == v1::FLOATING) world_.set_frozen(front_members(), true);
   set_walls();
+}
+
+const std::vector<std::uint32_t>& SandPit::front_members() const {
+  const auto columns = static_cast<long>(model_.columns);
+  const long k = first_column_ + columns - 1;
+  return members_[static_cast<std::size_t>(((k % columns) + columns) % columns)];
 }
 
 double SandPit::rear_x_m() const {
@@ -59,20 +66,36 @@ double SandPit::front_x_m() const {
 }
 
 void SandPit::set_walls() {
-  double rear = rear_x_m(), front = front_x_m();
-  if (model_.mode == v1::FLOATING) {
-    // The window's end walls touch its outermost disks rather than cut the column boundary:
-    // a disk inside a wall at the moment the wall moves (one straddling the boundary, or one
-    // splashed behind the new rear) would be fired out of it.
-    const dem::Particles& p = world_.particles();
-    rear = std::numeric_limits<double>::infinity();
-    front = -rear;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      rear = std::min(rear, p.x[i] - p.radius[i]);
+  const double floor_y = -model_.depth_m();
+  if (model_.mode == v1::FULL) {
+    world_.set_walls({{0, floor_y, 0, 1},
+                      {model_.pit_start_m, 0, 1, 0},
+                      {model_.pit_start_m + model_.pit_length_m, 0, -1, 0}});
+    return;
+  }
+  // Beyond each end of the window a rigid surface at y = 0 (an apron) stands for the pit's sand
+  // there and carries whatever is thrown or pushed out; a wall up to the surface closes the
+  // window's end below it. A wall to any height would throw splashed sand back in. The front
+  // wall is just beyond the frozen front column, which holds the window's ragged face. The rear
+  // wall touches the rearmost disk that could reach the rear apron, rather than cutting the
+  // column boundary: a disk inside a wall or an apron when it moves would be fired out.
+  const dem::Particles& p = world_.particles();
+  double rear = std::numeric_limits<double>::infinity(), front = -rear;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (world_.frozen(i)) {
       front = std::max(front, p.x[i] + p.radius[i]);
+    } else if (p.y[i] < p.radius[i]) {
+      rear = std::min(rear, p.x[i] - p.radius[i]);
     }
   }
-  world_.set_walls({{0, -model_.depth_m(), 0, 1}, {rear, 0, 1, 0}, {front, 0, -1, 0}});
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // Along the tangent t = (-normal_y, normal_x): the rear wall runs up (+y), the front wall down
+  // (-y), both aprons towards -x. The end walls own the corners at the surface.
+  world_.set_walls({{0, floor_y, 0, 1},
+                    {rear, 0, 1, 0, -kInf, 0, false, true},
+                    {rear, 0, 0, 1, 0, kInf, false, false},
+                    {front, 0, -1, 0, 0, kInf, true, false},
+                    {front, 0, 0, 1, -kInf, 0, false, false}});
 }
 
 std::size_t SandPit::follow(double body_front_x_m, double body_rear_x_m, double t_s) {
@@ -106,20 +129,11 @@ std::size_t SandPit::follow(double body_front_x_m, double body_rear_x_m, double 
                   block.x[i]);
       y.push_back(block.y[i]);
     }
-    // Sand the athlete bulldozed forward may already lie where the column's settled place is:
-    // put the column just ahead of everything (a gap it closes as it settles) rather than into it.
-    double occupied_to = -std::numeric_limits<double>::infinity();
-    std::vector<std::uint8_t> leaving(p.size(), 0);
-    for (const std::uint32_t i : ids) leaving[i] = 1;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (!leaving[i]) occupied_to = std::max(occupied_to, p.x[i] + p.radius[i]);
-    }
-    double column_from = std::numeric_limits<double>::infinity();
-    for (std::size_t m = 0; m < ids.size(); ++m)
-      column_from = std::min(column_from, x[m] - p.radius[ids[m]]);
-    const double shift = std::max(0.0, occupied_to - column_from);
-    for (double& v : x) v += shift;
+    // The frozen front column thaws, in its settled place; the moved column, settled in the
+    // place the pit's sand would be, is the new frozen front.
+    world_.set_frozen(front_members(), false);
     world_.place(ids, x, y);
+    world_.set_frozen(ids, true);
     ++first_column_;
     set_walls();
     ++moved;

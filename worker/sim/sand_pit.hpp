@@ -6,7 +6,10 @@
 // the rearmost column by window_rear_margin), the rearmost column is
 // recorded (its particles' state goes to `marks`, the imprint left behind) and its particles are
 // put back, settled as in the block, one window length further on: the particle count never
-// changes, and the sand that enters at the front is settled sand, not loose.
+// changes, and the sand that enters at the front is settled sand, not loose. The front column is
+// frozen in its settled place, so the window's ragged face meets the sand the pit would have
+// there, and thaws when the next column arrives in front of it. Beyond each end, a rigid surface
+// at y = 0 carries the sand thrown or pushed out of the window.
 //
 // Must never: do I/O, or change the particle count.
 #pragma once
@@ -49,6 +52,8 @@ class SandPit {
 
  private:
   void set_walls();
+  /// The world indices of the window's front column, frozen in its settled place.
+  const std::vector<std::uint32_t>& front_members() const;
 
   // Declared before world_, whose construction fills them.
   const SandModel& model_;
