@@ -10,8 +10,22 @@ function(longjump_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# A test of the simulation at full size, linked to the simulation library: suite `SUITE` runs in
+# CI (label `simulation`), its full-strength variant `SUITELong` under label `long`.
+function(longjump_simulation_test name)
+  cmake_parse_arguments(ARG "" "SUITE" "SOURCES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE longjump_sim GTest::gtest GTest::gtest_main)
+  longjump_target_warnings(${name})
+  gtest_discover_tests(${name} TEST_FILTER "${ARG_SUITE}.*" PROPERTIES LABELS simulation
+    DISCOVERY_TIMEOUT 60 TEST_LIST ${name}_tests)
+  gtest_discover_tests(${name} TEST_FILTER "${ARG_SUITE}Long.*" PROPERTIES LABELS long
+    DISCOVERY_TIMEOUT 60 TEST_LIST ${name}_long_tests)
+endfunction()
+
 add_subdirectory(unit)
 add_subdirectory(quality)
 add_subdirectory(integration)
 add_subdirectory(simulate)
 add_subdirectory(landing)
+add_subdirectory(sand)
