@@ -30,7 +30,7 @@ struct ContactParams {
   double k_t_over_k_n = 2.0 / 7.0;  // tangential stiffness ratio (2/7 gives equal periods)
   double restitution = 0.4;         // normal coefficient of restitution, (0, 1]
   double friction = 0.5;            // Coulomb coefficient mu
-  double rolling_friction = 0.2;    // mu_r, dimensionless (times the radius gives a lever arm)
+  double rolling_friction = 0.22;   // mu_r, dimensionless (times the radius gives a lever arm)
 
   /// zeta of the normal dashpot for this restitution.
   double damping_ratio() const {

@@ -37,8 +37,6 @@ struct Particles {
   void add(double x_m, double y_m, double radius_m, double mass_kg);
 };
 
-/// A wall: the half-plane {p : (p - point) . normal >= 0} is free space; disks overlapping its
-/// boundary line are pushed back along `normal` (unit length).
 /// A wall: the line through `point` whose unit `normal` points into the sand, or a stretch of it.
 /// Along the tangent t = (-normal_y, normal_x), measured from `point`, the wall spans [from_m,
 /// to_m] (the whole line by default). An end with a corner pushes a disk beyond it away from the
@@ -123,7 +121,6 @@ class DemWorld {
   bool frozen(std::size_t i) const { return inv_mass_[i] == 0; }
 
   const Particles& particles() const { return p_; }
-  Particles& mutable_particles() { return p_; }
   /// The contact candidates (touching or within the skin), sorted by (i, j).
   const std::vector<Contact>& contacts() const { return contacts_; }
   /// How many candidates touched at the last force evaluation.
