@@ -32,6 +32,22 @@ class BadInput : public IntegrationTest {
     EXPECT_EQ(last_generation(master->stdout_text()), 0u) << master->describe();
   }
 
+  // Resumes the run in `out` with `resume` (plus --resume), expects a non-zero exit, every
+  // `needles` in stderr, and every file in `out` left as it was.
+  void expect_resume_refused(const fs::path& out, RunSpec resume,
+                             const std::vector<std::string>& needles) {
+    const auto before = snapshot_tree(out);
+    resume.extra = {"--resume"};
+    auto resumed = run_master("resumed", resume.args(out), 20s);
+    ASSERT_TRUE(resumed->status().exited) << resumed->describe();
+    EXPECT_NE(resumed->status().code, 0) << resumed->describe();
+    for (const auto& needle : needles) {
+      EXPECT_NE(resumed->stderr_text().find(needle), std::string::npos)
+          << "stderr does not name \"" << needle << "\": " << resumed->describe();
+    }
+    EXPECT_TRUE(snapshot_tree(out) == before) << "a refused resume changed files in " << out;
+  }
+
   static void flip_a_byte(const fs::path& file) {
     std::string bytes = read_file(file);
     ASSERT_GT(bytes.size(), 64u) << file;
@@ -183,17 +199,9 @@ TEST_F(BadInput, ResumeWithAnotherSeedIsRefusedNamingSeed) {
   spec.generations = 10;
   const fs::path out = reference_run("run", spec);
   ASSERT_FALSE(HasFailure());
-  const auto before = snapshot_tree(out);
-
   RunSpec other = spec;
   other.seed = 53;
-  other.extra = {"--resume"};
-  auto resumed = run_master("resumed", other.args(out), 20s);
-  ASSERT_TRUE(resumed->status().exited) << resumed->describe();
-  EXPECT_NE(resumed->status().code, 0) << resumed->describe();
-  EXPECT_NE(resumed->stderr_text().find("seed"), std::string::npos) << resumed->describe();
-  EXPECT_NE(resumed->stderr_text().find("53"), std::string::npos) << resumed->describe();
-  EXPECT_TRUE(snapshot_tree(out) == before) << "a refused resume changed files in " << out;
+  expect_resume_refused(out, other, {"seed", "53"});
 }
 
 TEST_F(BadInput, ResumeWithFewerGenerationsThanDoneIsRefused) {
@@ -202,17 +210,9 @@ TEST_F(BadInput, ResumeWithFewerGenerationsThanDoneIsRefused) {
   spec.generations = 10;
   const fs::path out = reference_run("run", spec);
   ASSERT_FALSE(HasFailure());
-  const auto before = snapshot_tree(out);
-
   RunSpec fewer = spec;
   fewer.generations = 5;
-  fewer.extra = {"--resume"};
-  auto resumed = run_master("resumed", fewer.args(out), 20s);
-  ASSERT_TRUE(resumed->status().exited) << resumed->describe();
-  EXPECT_NE(resumed->status().code, 0) << resumed->describe();
-  EXPECT_NE(resumed->stderr_text().find("generations = 5"), std::string::npos)
-      << resumed->describe();
-  EXPECT_TRUE(snapshot_tree(out) == before) << "a refused resume changed files in " << out;
+  expect_resume_refused(out, fewer, {"generations = 5"});
 }
 
 TEST_F(BadInput, CorruptNewestCheckpointFallsBackToThePreviousOne) {
@@ -245,17 +245,7 @@ TEST_F(BadInput, AllCheckpointsCorruptRefusesToResumeAndOverwritesNothing) {
   const auto files = checkpoints_newest_first(out);
   ASSERT_FALSE(files.empty());
   for (const auto& f : files) flip_a_byte(f);
-  const auto before = snapshot_tree(out);
-
-  RunSpec resume = slow_spec(55);
-  resume.extra = {"--resume"};
-  auto resumed = run_master("resumed", resume.args(out), 20s);
-  ASSERT_TRUE(resumed->status().exited) << resumed->describe();
-  EXPECT_NE(resumed->status().code, 0) << resumed->describe();
-  const std::string err = resumed->stderr_text();
-  EXPECT_NE(err.find("checkpoint"), std::string::npos) << err;
-  EXPECT_NE(err.find(files[0].filename().string()), std::string::npos) << err;
-  EXPECT_TRUE(snapshot_tree(out) == before) << "a refused resume changed files in " << out;
+  expect_resume_refused(out, slow_spec(55), {"checkpoint", files[0].filename().string()});
 }
 
 }  // namespace
