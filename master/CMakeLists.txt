@@ -9,6 +9,7 @@ longjump_target_warnings(longjump_spea2)
 # The master service: scheduler, sockets, local workers, checkpoints, outputs, the run driver.
 add_library(longjump_master STATIC
   checkpoint_store.cpp
+  failure_tally.cpp
   local_workers.cpp
   master_service.cpp
   outputs.cpp

@@ -3,6 +3,7 @@ longjump_test(test_config LABEL unit SOURCES test_config.cpp LIBS longjump_commo
 longjump_test(test_spea2 LABEL unit SOURCES test_spea2.cpp test_variation.cpp test_hypervolume.cpp
   LIBS longjump_spea2)
 longjump_test(test_scheduler LABEL unit SOURCES test_scheduler.cpp LIBS longjump_master)
+longjump_test(test_failure_tally LABEL unit SOURCES test_failure_tally.cpp LIBS longjump_master)
 longjump_test(test_checkpoint LABEL unit SOURCES test_checkpoint.cpp LIBS longjump_master)
 longjump_test(test_envelope LABEL unit SOURCES test_envelope.cpp LIBS longjump_master)
 longjump_test(test_benchmark_problems LABEL unit SOURCES test_benchmark_problems.cpp LIBS longjump_sim)
