@@ -139,6 +139,7 @@ void MasterService::handle_frame(const std::string& peer, std::string_view bytes
       }
       if (!scheduler_.complete(peer, result.task_id(), result.attempt())) return;
       (*batch_results_)[index->second] = result;
+      (*batch_workers_)[index->second] = scheduler_.worker_id(peer);
       ++batch_done_;
       ++stats_.results;
       return;
@@ -218,10 +219,12 @@ BatchOutcome MasterService::evaluate(const std::string& hash,
                                      std::size_t expected_objectives, const BatchHooks& hooks) {
   BatchOutcome outcome;
   outcome.results.resize(genomes.size());
+  outcome.workers.resize(genomes.size());
   batch_hash_ = hash;
   batch_objectives_ = expected_objectives;
   batch_genomes_ = &genomes;
   batch_results_ = &outcome.results;
+  batch_workers_ = &outcome.workers;
   batch_done_ = 0;
   batch_index_.clear();
   for (std::size_t i = 0; i < genomes.size(); ++i) {
@@ -247,6 +250,7 @@ BatchOutcome MasterService::evaluate(const std::string& hash,
   batch_index_.clear();
   batch_genomes_ = nullptr;
   batch_results_ = nullptr;
+  batch_workers_ = nullptr;
   return outcome;
 }
 

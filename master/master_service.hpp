@@ -36,6 +36,7 @@ struct BatchHooks {
 
 struct BatchOutcome {
   std::vector<std::optional<v1::Result>> results;  // by batch index; all set unless interrupted
+  std::vector<std::string> workers;  // by batch index: Hello.worker_id of the result's worker
   bool interrupted = false;
 };
 
@@ -84,6 +85,7 @@ class MasterService {
   std::map<std::uint64_t, std::size_t> batch_index_;
   const std::vector<std::string>* batch_genomes_ = nullptr;
   std::vector<std::optional<v1::Result>>* batch_results_ = nullptr;
+  std::vector<std::string>* batch_workers_ = nullptr;
   std::size_t batch_done_ = 0;
 };
 

@@ -57,11 +57,32 @@ std::string history_csv(const std::vector<v1::HistoryRow>& history) {
   return csv;
 }
 
+std::string csv_quoted(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string failures_csv(const std::vector<v1::Failure>& failures) {
+  std::string csv = "generation,task,attempt,worker,reason,genome\n";
+  for (const auto& f : failures) {
+    csv += std::to_string(f.generation()) + "," + std::to_string(f.task()) + "," +
+           std::to_string(f.attempt()) + "," + csv_quoted(f.worker()) + "," +
+           csv_quoted(f.reason()) + "," + to_hex(f.genome()) + "\n";
+  }
+  return csv;
+}
+
 void write_outputs(const std::filesystem::path& out_dir, const ProblemInfo& info,
                    const std::vector<v1::Evaluation>& archive,
-                   const std::vector<v1::HistoryRow>& history) {
+                   const std::vector<v1::HistoryRow>& history,
+                   const std::vector<v1::Failure>& failures) {
   write_file_atomically(out_dir / "archive.csv", archive_csv(info, archive));
   write_file_atomically(out_dir / "history.csv", history_csv(history));
+  write_file_atomically(out_dir / "failures.csv", failures_csv(failures));
 }
 
 }  // namespace longjump

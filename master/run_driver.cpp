@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -12,6 +13,7 @@
 #include "common/problem_info.hpp"
 #include "common/rng.hpp"
 #include "master/checkpoint_store.hpp"
+#include "master/failure_tally.hpp"
 #include "master/local_workers.hpp"
 #include "master/master_service.hpp"
 #include "master/outputs.hpp"
@@ -32,12 +34,16 @@ std::string format_duration(double seconds) {
   return text;
 }
 
-v1::Evaluation evaluation_of(const std::string& genome, const v1::Result& result) {
+v1::Evaluation evaluation_of(const std::string& genome, const v1::Result& result,
+                             const std::string& worker) {
   v1::Evaluation e;
   e.set_genome(genome);
   e.set_valid(result.status() == v1::OK);
   if (e.valid()) *e.mutable_objectives() = result.objectives();
   e.set_error(result.error());
+  e.mutable_evaluated_by()->set_task_id(result.task_id());
+  e.mutable_evaluated_by()->set_attempt(result.attempt());
+  e.mutable_evaluated_by()->set_worker(worker);
   return e;
 }
 
@@ -48,6 +54,7 @@ struct RunState {
   std::vector<v1::HistoryRow> history;
   std::map<std::string, v1::Evaluation> cache;        // genome -> evaluation
   std::map<std::string, v1::Evaluation> in_progress;  // results of an interrupted generation
+  std::vector<v1::Failure> failures;                  // by generation, then task
 };
 
 v1::Checkpoint to_checkpoint(const RunConfig& config, const std::string& hash, const RunState& s) {
@@ -59,6 +66,7 @@ v1::Checkpoint to_checkpoint(const RunConfig& config, const std::string& hash, c
   for (const auto& h : s.history) *c.add_history() = h;
   for (const auto& [_, e] : s.cache) *c.add_cache() = e;
   for (const auto& [_, e] : s.in_progress) *c.add_in_progress() = e;
+  for (const auto& f : s.failures) *c.add_failures() = f;
   return c;
 }
 
@@ -69,6 +77,7 @@ RunState from_checkpoint(const v1::Checkpoint& c) {
   s.history.assign(c.history().begin(), c.history().end());
   for (const auto& e : c.cache()) s.cache[e.genome()] = e;
   for (const auto& e : c.in_progress()) s.in_progress[e.genome()] = e;
+  s.failures.assign(c.failures().begin(), c.failures().end());
   return s;
 }
 
@@ -122,7 +131,7 @@ class Run {
         return 0;
       }
     }
-    write_outputs(options_.out_dir, info_, state_.archive, state_.history);
+    write_outputs(options_.out_dir, info_, state_.archive, state_.history, state_.failures);
     const auto& counters = service.scheduler_counters();
     spdlog::info(
         "service: {} frames dropped, {} workers rejected, {} workers joined, {} lost, {} "
@@ -131,11 +140,13 @@ class Run {
         counters.workers_lost, counters.redispatched, counters.late_results);
     service.shutdown_workers("run complete");
     if (pool) pool->stop(std::chrono::milliseconds(3000));
-    std::printf(
-        "done: %u generations, %llu evaluations.\nresults: %s\n  archive: %s\n  history: %s\n",
-        config_.generations(), static_cast<unsigned long long>(state_.history.back().evaluations()),
-        options_.out_dir.c_str(), (options_.out_dir / "archive.csv").c_str(),
-        (options_.out_dir / "history.csv").c_str());
+    std::printf("done: %u generations, %llu evaluations.\n", config_.generations(),
+                static_cast<unsigned long long>(state_.history.back().evaluations()));
+    print_failure_summary();
+    std::printf("results: %s\n  archive: %s\n  history: %s\n  failures: %s\n",
+                options_.out_dir.c_str(), (options_.out_dir / "archive.csv").c_str(),
+                (options_.out_dir / "history.csv").c_str(),
+                (options_.out_dir / "failures.csv").c_str());
     std::fflush(stdout);
     return 0;
   }
@@ -164,6 +175,9 @@ class Run {
                        " generations already completed");
       }
       state_ = from_checkpoint(loaded->checkpoint);
+      // The failures before the interruption were logged then: counted again, not logged.
+      for (const auto& f : state_.failures) tally_.add(f.reason());
+      tally_.take_unshown();
       spdlog::info("resuming from {} ({} of {} generations done)", loaded->path.string(),
                    state_.completed, config_.generations());
     } else if (!store_.files().empty() || fs::exists(options_.out_dir / "archive.csv")) {
@@ -234,22 +248,31 @@ class Run {
         service.evaluate(hash_, to_dispatch, info_.objective_columns.size(), hooks);
     for (std::size_t j = 0; j < to_dispatch.size(); ++j) {
       if (outcome.results[j]) {
-        auto e = evaluation_of(to_dispatch[j], *outcome.results[j]);
+        auto e = evaluation_of(to_dispatch[j], *outcome.results[j], outcome.workers[j]);
         state_.in_progress[e.genome()] = e;
         evaluated[dispatch_index[j]] = std::move(e);
       }
     }
     if (outcome.interrupted) return false;
+    const std::size_t failures_before = state_.failures.size();
 
-    std::uint64_t new_failures = 0;
+    // A failure is a genome first evaluated in this generation (a cache hit or a duplicate is
+    // not a new one), recorded in task order whatever order the results came in.
+    std::vector<std::size_t> new_indices;
+    for (const auto& [genome, index] : first_index) {
+      if (state_.cache.count(genome) == 0) new_indices.push_back(index);
+    }
+    std::sort(new_indices.begin(), new_indices.end());
+    for (const std::size_t index : new_indices) {
+      v1::Evaluation& e = *evaluated[index];
+      if (!e.valid()) record_failure(static_cast<std::uint32_t>(index), e);
+      e.clear_evaluated_by();  // who ran it is not part of the result
+      state_.cache[e.genome()] = e;
+    }
+    const std::uint64_t new_failures = state_.failures.size() - failures_before;
+    log_unshown_failures();
     for (std::size_t i = 0; i < genomes.size(); ++i) {
       if (!evaluated[i]) evaluated[i] = *evaluated[first_index.at(genomes[i])];
-    }
-    for (const auto& [genome, index] : first_index) {
-      if (state_.cache.count(genome) == 0) {
-        if (!evaluated[index]->valid()) ++new_failures;
-        state_.cache[genome] = *evaluated[index];
-      }
     }
     state_.in_progress.clear();
 
@@ -257,9 +280,49 @@ class Run {
     record_history(to_dispatch.size() + reused, hits, new_failures, elapsed());
     ++state_.completed;
     store_.write(to_checkpoint(config_, hash_, state_));
-    write_outputs(options_.out_dir, info_, state_.archive, state_.history);
+    write_outputs(options_.out_dir, info_, state_.archive, state_.history, state_.failures);
     print_progress(service, to_dispatch.size() + reused, generation_start, elapsed());
     return true;
+  }
+
+  // Logs a FAILED evaluation of the generation in progress (state_.completed + 1) in full, or
+  // only counts it once its reason's class has been shown often enough (FailureTally).
+  void record_failure(std::uint32_t task, const v1::Evaluation& e) {
+    v1::Failure f;
+    f.set_generation(state_.completed + 1);
+    f.set_task(task);
+    f.set_attempt(e.evaluated_by().attempt());
+    f.set_worker(e.evaluated_by().worker());
+    f.set_reason(e.error());
+    f.set_genome(e.genome());
+    const FailureTally::Verdict verdict = tally_.add(f.reason());
+    if (verdict.show) {
+      spdlog::warn(
+          "evaluation FAILED: generation {} task {} (id {:#x}) attempt {} on worker {}: {}{}",
+          f.generation(), f.task(), e.evaluated_by().task_id(), f.attempt(),
+          f.worker().empty() ? "?" : f.worker(), f.reason(),
+          verdict.last_shown ? " (more of this kind are counted once per generation)" : "");
+    }
+    state_.failures.push_back(std::move(f));
+  }
+
+  void log_unshown_failures() {
+    for (const auto& c : tally_.take_unshown()) {
+      spdlog::warn("generation {}: {} more failure{}: {}", state_.completed + 1, c.count,
+                   c.count == 1 ? "" : "s", c.reason_class);
+    }
+  }
+
+  void print_failure_summary() const {
+    if (tally_.total() == 0) {
+      std::printf("failures: none\n");
+      return;
+    }
+    std::printf("failures: %llu evaluations FAILED, by reason:\n",
+                static_cast<unsigned long long>(tally_.total()));
+    for (const auto& c : tally_.totals()) {
+      std::printf("  %llu  %s\n", static_cast<unsigned long long>(c.count), c.reason_class.c_str());
+    }
   }
 
   void select_archive(const std::vector<std::optional<v1::Evaluation>>& population) {
@@ -336,6 +399,7 @@ class Run {
   ProblemInfo info_;
   CheckpointStore store_;
   RunState state_;
+  FailureTally tally_;
 };
 
 }  // namespace

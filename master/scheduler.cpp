@@ -26,6 +26,11 @@ bool Scheduler::heard_from(const PeerId& peer, SteadyTime now) {
   return true;
 }
 
+std::string Scheduler::worker_id(const PeerId& peer) const {
+  const auto it = workers_.find(peer);
+  return it == workers_.end() ? std::string() : it->second.worker_id;
+}
+
 void Scheduler::add_task(std::uint64_t task_id) {
   if (!outstanding_.try_emplace(task_id).second) return;
   queue_.push_back(task_id);

@@ -55,6 +55,8 @@ class Scheduler {
   /// Any message from a registered peer keeps it alive. Returns false if the peer is unknown.
   bool heard_from(const PeerId& peer, SteadyTime now);
   bool is_registered(const PeerId& peer) const { return workers_.count(peer) != 0; }
+  /// The worker_id the peer said Hello with; empty if the peer is unknown.
+  std::string worker_id(const PeerId& peer) const;
 
   /// Queues a new task (attempt 0 on first dispatch).
   void add_task(std::uint64_t task_id);
