@@ -84,7 +84,7 @@ class LongjumpEvaluator final : public Evaluator {
           return out;
         }
         if (!flight.touched_down) {
-          out.error = "the body never reached the sand surface within simulation.duration_s";
+          out.error = kNoTouchdownReason;
           return out;
         }
         distance = flight.distance_m;

@@ -142,6 +142,10 @@ int run_simulate(const SimulateOptions& options) {
          f.steps,
          0,
          0};
+    if (r.ok && !r.touched) {  // FAILED in the optimiser too (LongjumpEvaluator)
+      r.ok = false;
+      r.error = kNoTouchdownReason;
+    }
   } else {
     const sim::SandModel sand = sim::build_sand_model(effective);
     trace.frame_interval_s = effective.simulation().sand_frame_interval_s();
@@ -208,6 +212,9 @@ int run_simulate(const SimulateOptions& options) {
       r.ok ? "OK" : ("FAILED (" + r.error + ")").c_str(), r.time_s, r.x_m, r.distance_m, r.effort,
       static_cast<unsigned long long>(r.steps), wall_s, options.out_dir.c_str(),
       trace.frames.empty() ? "" : ", sand/");
+  std::fflush(stdout);
+  if (!r.ok)
+    std::fprintf(stderr, "longjump-worker simulate: evaluation FAILED: %s\n", r.error.c_str());
   return r.ok ? 0 : 1;
 }
 

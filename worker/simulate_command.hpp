@@ -20,8 +20,10 @@ struct SimulateOptions {
   std::filesystem::path out_dir;   // --out
 };
 
-/// Runs and writes the files; returns the exit code (0 OK, 1 the simulation FAILED). Throws
-/// ConfigError / std::invalid_argument on bad input before anything is written.
+/// Runs and writes the files; returns the exit code: 0 OK, 1 the evaluation FAILED exactly as it
+/// would in the optimiser (the traces up to the failure and objectives.json with status "FAILED"
+/// and the reason as "error" are still written, and the reason goes to stderr too). Throws
+/// ConfigError / std::invalid_argument on bad input before anything is written (main: exit 2).
 int run_simulate(const SimulateOptions& options);
 
 }  // namespace longjump

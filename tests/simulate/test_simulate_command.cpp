@@ -119,7 +119,10 @@ TEST_F(Simulate, DivergenceIsReportedAsFailedNotACrash) {
             1);
   const auto j = nlohmann::json::parse(read(dir_ / "f" / "objectives.json"));
   EXPECT_EQ(j["status"], "FAILED");
-  EXPECT_NE(j["error"].get<std::string>().find("max_joint_separation_m"), std::string::npos);
+  const std::string error = j["error"].get<std::string>();
+  EXPECT_NE(error.find("max_joint_separation_m"), std::string::npos);
+  // The reason on stderr too, where a user running simulate by hand looks first.
+  EXPECT_NE(err_.find("evaluation FAILED: " + error), std::string::npos) << err_;
 }
 
 TEST_F(Simulate, BadInputIsRefusedBeforeAnythingIsWritten) {
