@@ -14,3 +14,7 @@ foreach(name determinism resume bad_input faults)
     LIBS longjump_integration_support longjump_common)
   add_dependencies(test_integration_${name} longjump-master longjump-worker)
 endforeach()
+
+longjump_test(test_integration_failures LABEL integration SOURCES test_failures.cpp
+  LIBS longjump_integration_support longjump_common nlohmann_json::nlohmann_json)
+add_dependencies(test_integration_failures longjump-master longjump-worker)

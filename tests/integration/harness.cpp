@@ -52,6 +52,53 @@ std::string without_last_column(const std::string& csv) {
   return out;
 }
 
+std::vector<std::vector<std::string>> parse_csv(const std::string& csv) {
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> row;
+  std::string field;
+  bool quoted = false;
+  for (std::size_t i = 0; i < csv.size(); ++i) {
+    const char c = csv[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < csv.size() && csv[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        field += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      row.push_back(std::move(field));
+      field.clear();
+    } else if (c == '\n') {
+      row.push_back(std::move(field));
+      field.clear();
+      rows.push_back(std::move(row));
+      row.clear();
+    } else {
+      field += c;
+    }
+  }
+  if (!field.empty() || !row.empty()) {
+    row.push_back(std::move(field));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string without_worker_column(const std::string& failures_csv) {
+  std::string out;
+  for (auto& row : parse_csv(failures_csv)) {
+    if (row.size() > 3) row.erase(row.begin() + 3);
+    for (std::size_t i = 0; i < row.size(); ++i) out += (i == 0 ? "" : "|") + row[i];
+    out += "\n";
+  }
+  return out;
+}
+
 std::optional<unsigned long long> service_counter(const std::string& stderr_text,
                                                   const std::string& what) {
   const std::size_t service = stderr_text.rfind("service: ");
@@ -136,6 +183,12 @@ void IntegrationTest::expect_same_results(const fs::path& expected, const fs::pa
   const std::string want_history = without_last_column(read_file(expected / "history.csv"));
   EXPECT_EQ(without_last_column(read_file(actual / "history.csv")), want_history)
       << "history.csv (without elapsed_s) of " << actual << " differs from " << expected;
+  const std::string want_failures = read_file(expected / "failures.csv");
+  ASSERT_FALSE(want_failures.empty()) << expected / "failures.csv"
+                                      << " is missing or empty";
+  EXPECT_EQ(without_worker_column(read_file(actual / "failures.csv")),
+            without_worker_column(want_failures))
+      << "failures.csv (without worker) of " << actual << " differs from " << expected;
 }
 
 }  // namespace longjump::it

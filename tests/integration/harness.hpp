@@ -32,6 +32,10 @@ struct RunSpec {
 unsigned last_generation(const std::string& stdout_text);
 /// The CSV without its last column (history.csv's elapsed_s is not deterministic).
 std::string without_last_column(const std::string& csv);
+/// The rows of a CSV text, header included, each split into fields (RFC 4180 quotes removed).
+std::vector<std::vector<std::string>> parse_csv(const std::string& csv);
+/// failures.csv without its worker column (which worker ran a task is not a result).
+std::string without_worker_column(const std::string& failures_csv);
 /// The number N of the master's "service: N frames dropped" line, if present.
 std::optional<unsigned long long> dropped_frames(const std::string& stderr_text);
 /// The number in front of `what` in the "service: ..." line (e.g. "workers joined"), if present.
@@ -70,7 +74,8 @@ class IntegrationTest : public ::testing::Test {
   std::unique_ptr<Process> start_and_signal(const std::string& name, const fs::path& out,
                                             const RunSpec& spec, unsigned at_generation, int sig);
 
-  /// Expects archive.csv byte-identical and history.csv identical but for elapsed_s.
+  /// Expects archive.csv byte-identical, history.csv identical but for elapsed_s, failures.csv
+  /// identical but for its worker column.
   void expect_same_results(const fs::path& expected, const fs::path& actual);
 
  private:
