@@ -1,8 +1,9 @@
 // The failure log's grouping of reasons into classes and its show-or-count decisions
-// (master/failure_tally.hpp).
+// (master/failure_tally.hpp), and failures.csv (master/outputs.hpp).
 #include <gtest/gtest.h>
 
 #include "master/failure_tally.hpp"
+#include "master/outputs.hpp"
 
 namespace longjump {
 namespace {
@@ -52,6 +53,20 @@ TEST(FailureTally, TotalsAreByClassMostFrequentFirst) {
   for (const char* r : {"b at 1", "a at 2", "c at 3", "c at 4", "b at 5", "c at 6"}) tally.add(r);
   EXPECT_EQ(tally.totals(), (std::vector<ClassCount>{{"c at #", 3}, {"b at #", 2}, {"a at #", 1}}));
   EXPECT_TRUE(FailureTally().totals().empty());
+}
+
+TEST(FailuresCsv, QuotesTheTextColumnsAndWritesTheGenomeInHex) {
+  EXPECT_EQ(failures_csv({}), "generation,task,attempt,worker,reason,genome\n");
+  v1::Failure f;
+  f.set_generation(2);
+  f.set_task(7);
+  f.set_attempt(1);
+  f.set_worker("host:12:ab");
+  f.set_reason("drift, \"large\" at t = 0.5 s");
+  f.set_genome(std::string("\x0f\xa0", 2));
+  EXPECT_EQ(failures_csv({f}),
+            "generation,task,attempt,worker,reason,genome\n"
+            "2,7,1,\"host:12:ab\",\"drift, \"\"large\"\" at t = 0.5 s\",0fa0\n");
 }
 
 }  // namespace
