@@ -188,6 +188,32 @@ TEST(Dem, RollingResistanceHoldsADiskBelowItsAngleAndSlowsItAbove) {
   }
 }
 
+// Rolling resistance acts on the pair's relative rotation (Ai et al. 2011), so it is objective:
+// two touching disks spinning together at the same rate (as a pair turning rigidly would) feel
+// no rolling torque and keep their spin, while two spinning against each other are slowed,
+// equally and oppositely. (A law on each disk's own spin slows both in either case: it resists
+// the mean rotation a sheared bed must have, and made the bed several times too strong.)
+TEST(Dem, RollingResistanceIsOnTheRelativeRotationOnly) {
+  const auto spins_after = [](double omega_a, double omega_b) {
+    Particles p;
+    const double gap = 2 * kRadius - 1e-5;  // touching, barely overlapping
+    p.add(0.0, 0.0, kRadius, kMass);
+    p.add(gap, 0.0, kRadius, kMass);
+    p.omega[0] = omega_a;
+    p.omega[1] = omega_b;
+    DemWorld world(params(0.4, 0.0, 0.5), 0.0, {}, p);  // frictionless: no tangential force
+    for (int k = 0; k < 20; ++k) world.step(1e-6);
+    return std::pair{world.particles().omega[0], world.particles().omega[1]};
+  };
+  const auto [a, b] = spins_after(5.0, 5.0);
+  EXPECT_EQ(a, 5.0);
+  EXPECT_EQ(b, 5.0);
+  const auto [c, d] = spins_after(5.0, -5.0);
+  EXPECT_LT(c, 5.0);
+  EXPECT_GT(d, -5.0);
+  EXPECT_NEAR(c, -d, 1e-12);
+}
+
 // A wall may be a stretch of its line: past an open end a disk feels nothing; past an end with
 // a corner it is pushed away from the corner point, along the line from it to the centre.
 TEST(Dem, WallStretchesEndOpenOrAtACorner) {

@@ -1,21 +1,21 @@
-// The disk contact law of the sand (PARAMETERS.md "Sand pit"): a linear spring-dashpot in the
-// normal direction with its damping set by the coefficient of restitution, a tangential spring
-// capped by Coulomb friction (Cundall & Strack 1979), and a constant rolling-resistance torque.
+// The disk contact law of the sand (README, "The sand"): a linear spring-dashpot in the normal
+// direction with its damping set by the coefficient of restitution, a tangential spring-dashpot
+// capped by Coulomb friction (Cundall & Strack 1979), and rolling resistance.
 //
 // Normal: f_n = k_n delta + c_n u_n, with delta the overlap, u_n the approach speed and
 //   c_n = 2 zeta sqrt(m* k_n),  zeta = -ln e / sqrt(pi^2 + ln^2 e),  m* = m_i m_j / (m_i + m_j).
 // For a free pair this is a damped oscillator: the contact lasts t_c = pi / (omega_0 sqrt(1 -
 // zeta^2)) with omega_0 = sqrt(k_n / m*), and the pair separates with exactly e times its approach
 // speed (the force is not clipped at zero, so the closed form holds).
-// Tangential: the spring xi accumulates the tangential slip velocity; f_t = -k_t xi, and when
-// |f_t| > mu f_n the spring is shortened to the cap (sliding).
-// Rolling: each disk of a contact feels a torque against its own rotation while in the contact,
-// an elastic-plastic spring (k_r = k_t r^2) capped at mu_r r f_n, r that disk's radius (Zhou et
-// al. 1999's rolling friction; the spring holds a static torque, so heaps do not creep). It acts
-// on each disk's own spin, not the pair's relative spin: with the relative spin, a cluster of
-// disks can still roll as one, and 2-D heaps stay below 32 degrees whatever mu_r (measured
-// here; tests/sand/test_column_collapse.cpp). The price is that the torque is not objective: a
-// pair spinning rigidly in empty space would be slowed, which a pit of sand never does.
+// Tangential: the spring xi accumulates the tangential slip velocity; f_t = -k_t xi - c_t u_t
+// with the same damping ratio (c_t = c_n sqrt(k_t / k_n)), and when |f_t| > mu f_n the spring is
+// shortened to the cap (sliding). Without the dashpot the tangential springs of a bed ring.
+// Rolling: the elastic-plastic spring-dashpot of Ai, Chen, Rotter & Ooi 2011 (Powder Technol.
+// 206, 269), on the pair's relative rotation: k_r = k_t r*^2, capped at mu_r r* f_n, with the
+// rolling radius r* = r_i r_j / (r_i + r_j). It is objective (a pair turning rigidly together
+// feels nothing). An earlier law here acted on each disk's own spin: it resisted the mean
+// rotation a sheared bed must have, and made the bed 4-10 times too strong in bearing (measured:
+// tests/sand/test_granular_laws.cpp, bench/RESULTS.md).
 //
 // Must never: allocate, branch on anything but the contact's own numbers, or do I/O.
 #pragma once
@@ -30,7 +30,7 @@ struct ContactParams {
   double k_t_over_k_n = 2.0 / 7.0;  // tangential stiffness ratio (2/7 gives equal periods)
   double restitution = 0.4;         // normal coefficient of restitution, (0, 1]
   double friction = 0.5;            // Coulomb coefficient mu
-  double rolling_friction = 0.22;   // mu_r, dimensionless (times the radius gives a lever arm)
+  double rolling_friction = 0.35;   // mu_r, dimensionless (times r* gives a lever arm)
 
   /// zeta of the normal dashpot for this restitution.
   double damping_ratio() const {

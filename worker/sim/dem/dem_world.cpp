@@ -17,33 +17,38 @@ void check(bool ok, const std::string& field, double value, const std::string& a
   }
 }
 
-// The rolling spring's dashpot, as a fraction of critical for the disk's inertia: enough to stop
-// a held disk ringing (Ai et al. 2011 use 0.3).
+// The rolling spring's dashpot, as a fraction of critical for the pair's rolling inertia: enough
+// to stop a held disk ringing (Ai et al. 2011 use 0.3).
 constexpr double kRollingDampingRatio = 0.3;
 
-// One disk's side of a contact: its radius and spin, and its rolling spring's constants (k_t r^2
-// and its dashpot, computed once per disk: a square root per contact would cost a tenth of the
-// force loop). A wall's radius is 0: no torque, no rolling.
+// One side of a contact: radius and spin. A wall's radius is 0 (it neither spins nor rolls).
 struct Body {
   double radius = 0, omega = 0;
-  double rolling_stiffness = 0;  // N m/rad
-  double rolling_damping = 0;    // N m s/rad
 };
 
-// Rolling resistance on one disk of one contact: an elastic-plastic spring on the disk's rotation
-// while in the contact, k_r = k_t r^2, holding at most mu_r r f_n (Zhou et al. 1999's rolling
-// friction, made a spring so that it holds a static torque: a torque that only opposed the
-// current spin would let a heap creep at a rate set by dt). Returns the torque on the disk.
-inline double rolling_torque(const ContactParams& p, double f_n, const Body& b, double dt,
-                             double& theta) {
-  theta += b.omega * dt;
-  const double cap = p.rolling_friction * b.radius * std::max(f_n, 0.0);
-  const double elastic = -b.rolling_stiffness * theta;
+// Rolling resistance on a pair (Ai, Chen, Rotter & Ooi 2011, Powder Technol. 206, 269: the
+// elastic-plastic spring-dashpot, their "type C"): a spring on the pair's relative rotation
+// theta (the integral of omega_i - omega_j while in contact), k_r = k_t r*^2 with the rolling
+// radius r* = r_i r_j / (r_i + r_j) (r_i against a wall), holding at most mu_r r* f_n, with a
+// dashpot in its elastic range. The relative rotation makes it objective: a pair turning
+// rigidly together feels nothing. The dashpot is kRollingDampingRatio of critical for the
+// pair's rolling inertia, taken as 2 m* r*^2 (exact for two equal disks): then
+// sqrt(I k_r) = r*^2 sqrt(2 m* k_t), which `sqrt_m_k_t` (sqrt(m* k_t)) gives without another
+// square root. Returns the torque on i (j feels its opposite).
+inline double rolling_torque(const ContactParams& p, double f_n, const Body& i, const Body& j,
+                             double sqrt_m_k_t, double dt, double& theta) {
+  const double r = j.radius == 0 ? i.radius : i.radius * j.radius / (i.radius + j.radius);
+  const double spin = i.omega - j.omega;
+  theta += spin * dt;
+  const double k_r = p.k_t_over_k_n * p.k_n_N_per_m * r * r;
+  const double cap = p.rolling_friction * r * std::max(f_n, 0.0);
+  const double elastic = -k_r * theta;
   if (std::abs(elastic) > cap) {
-    theta = std::copysign(cap, theta) / b.rolling_stiffness;  // it yields: it holds the cap
+    theta = std::copysign(cap, theta) / k_r;  // it yields: it holds the cap
     return std::copysign(cap, elastic);
   }
-  return elastic - b.rolling_damping * b.omega;
+  constexpr double kSqrt2 = 1.4142135623730951;
+  return elastic - 2.0 * kRollingDampingRatio * kSqrt2 * r * r * sqrt_m_k_t * spin;
 }
 
 // The part of the law shared by disk-disk and disk-wall contacts. n points from particle i to
@@ -57,18 +62,22 @@ struct ContactForce {
 
 // `zeta` is p.damping_ratio(), computed once per world: a log and a square root per contact
 // would cost a fifth of the force loop.
-inline ContactForce contact_force(const ContactParams& p, double zeta, double nx, double ny,
-                                  double overlap, double rel_x, double rel_y, const Body& i,
-                                  const Body& other, double m_star, double dt, Contact& c) {
+inline ContactForce contact_force(const ContactParams& p, double zeta, double sqrt_kt_ratio,
+                                  double nx, double ny, double overlap, double rel_x, double rel_y,
+                                  const Body& i, const Body& other, double m_star, double dt,
+                                  Contact& c) {
   ContactForce out;
   const double tx = -ny, ty = nx;
   const double u_n = rel_x * nx + rel_y * ny;  // approach speed
   const double u_t = rel_x * tx + rel_y * ty;
-  const double f_n = p.k_n_N_per_m * overlap + 2.0 * zeta * std::sqrt(m_star * p.k_n_N_per_m) * u_n;
+  // One square root serves both dashpots: c_t = c_n sqrt(k_t / k_n), the same damping ratio.
+  const double sqrt_m_k_n = std::sqrt(m_star * p.k_n_N_per_m);
+  const double c_n = 2.0 * zeta * sqrt_m_k_n;
+  const double f_n = p.k_n_N_per_m * overlap + c_n * u_n;
   const double k_t = p.k_t_over_k_n * p.k_n_N_per_m;
   double& xi = c.tangential_spring_m;
   xi += u_t * dt;
-  double f_t = -k_t * xi;
+  double f_t = -k_t * xi - c_n * sqrt_kt_ratio * u_t;
   const double cap = p.friction * std::max(f_n, 0.0);
   if (std::abs(f_t) > cap) {
     f_t = std::copysign(cap, f_t);
@@ -80,8 +89,10 @@ inline ContactForce contact_force(const ContactParams& p, double zeta, double nx
   out.torque_i = i.radius * f_t;
   out.torque_other = other.radius * f_t;
   if (p.rolling_friction > 0) {
-    out.torque_i += rolling_torque(p, f_n, i, dt, c.rolling_i_rad);
-    if (other.radius > 0) out.torque_other += rolling_torque(p, f_n, other, dt, c.rolling_j_rad);
+    const double sqrt_m_k_t = sqrt_m_k_n * sqrt_kt_ratio;
+    const double m_r = rolling_torque(p, f_n, i, other, sqrt_m_k_t, dt, c.rolling_rad);
+    out.torque_i += m_r;
+    out.torque_other -= m_r;
   }
   return out;
 }
@@ -142,17 +153,12 @@ DemWorld::DemWorld(const ContactParams& params, double gravity_mps2, std::vector
     : params_(params), gravity_(gravity_mps2), walls_(std::move(walls)), p_(std::move(particles)) {
   validate_contact_params(params_);
   zeta_ = params_.damping_ratio();
+  sqrt_kt_ratio_ = std::sqrt(params_.k_t_over_k_n);
   inv_mass_.resize(p_.size());
   inv_inertia_.resize(p_.size());
-  rolling_stiffness_.resize(p_.size());
-  rolling_damping_.resize(p_.size());
-  const double k_t = params_.k_t_over_k_n * params_.k_n_N_per_m;
   for (std::size_t i = 0; i < p_.size(); ++i) {
     inv_mass_[i] = 1.0 / p_.mass[i];
     inv_inertia_[i] = 1.0 / p_.inertia[i];
-    rolling_stiffness_[i] = k_t * p_.radius[i] * p_.radius[i];
-    rolling_damping_[i] =
-        2.0 * kRollingDampingRatio * std::sqrt(p_.inertia[i] * rolling_stiffness_[i]);
   }
   // A quarter of the smallest radius: a rebuild every few tens of steps at sand speeds, and few
   // candidates that do not touch.
@@ -220,8 +226,7 @@ void DemWorld::find_contacts() {
     if (!forgotten && history < previous_.size() && previous_[history].i == i &&
         previous_[history].j == j) {
       c.tangential_spring_m = previous_[history].tangential_spring_m;
-      c.rolling_i_rad = previous_[history].rolling_i_rad;
-      c.rolling_j_rad = previous_[history].rolling_j_rad;
+      c.rolling_rad = previous_[history].rolling_rad;
     }
     contacts_.push_back(c);
   };
@@ -310,10 +315,9 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
       const double rel_x = p_.vx[i] - p_.vx[j] - spin * ny;
       const double rel_y = p_.vy[i] - p_.vy[j] + spin * nx;
       const double m_star = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
-      const ContactForce f = contact_force(
-          params_, zeta_, nx, ny, overlap, rel_x, rel_y,
-          {p_.radius[i], p_.omega[i], rolling_stiffness_[i], rolling_damping_[i]},
-          {p_.radius[j], p_.omega[j], rolling_stiffness_[j], rolling_damping_[j]}, m_star, dt, c);
+      const ContactForce f =
+          contact_force(params_, zeta_, sqrt_kt_ratio_, nx, ny, overlap, rel_x, rel_y,
+                        {p_.radius[i], p_.omega[i]}, {p_.radius[j], p_.omega[j]}, m_star, dt, c);
       p_.fx[i] += f.fx;
       p_.fy[i] += f.fy;
       p_.torque[i] += f.torque_i;
@@ -334,9 +338,8 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
       const double rel_x = p_.vx[i] - spin * ny;
       const double rel_y = p_.vy[i] + spin * nx;
       const ContactForce f =
-          contact_force(params_, zeta_, nx, ny, overlap, rel_x, rel_y,
-                        {p_.radius[i], p_.omega[i], rolling_stiffness_[i], rolling_damping_[i]},
-                        Body{}, p_.mass[i], dt, c);
+          contact_force(params_, zeta_, sqrt_kt_ratio_, nx, ny, overlap, rel_x, rel_y,
+                        {p_.radius[i], p_.omega[i]}, Body{}, p_.mass[i], dt, c);
       p_.fx[i] += f.fx;
       p_.fy[i] += f.fy;
       p_.torque[i] += f.torque_i;
@@ -426,10 +429,9 @@ double DemWorld::elastic_energy_J() const {
     }
     if (overlap > 0) e += 0.5 * params_.k_n_N_per_m * overlap * overlap;
     e += 0.5 * k_t * c.tangential_spring_m * c.tangential_spring_m;
-    const double r_i = p_.radius[c.i], r_j = c.j < n ? p_.radius[c.j] : 0.0;
-    e += 0.5 * k_t *
-         (r_i * r_i * c.rolling_i_rad * c.rolling_i_rad +
-          r_j * r_j * c.rolling_j_rad * c.rolling_j_rad);
+    const double r_i = p_.radius[c.i];
+    const double r = c.j < n ? r_i * p_.radius[c.j] / (r_i + p_.radius[c.j]) : r_i;
+    e += 0.5 * k_t * r * r * c.rolling_rad * c.rolling_rad;
   }
   return e;
 }

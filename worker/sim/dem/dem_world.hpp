@@ -62,8 +62,7 @@ struct Contact {
   std::uint32_t i = 0;
   std::uint32_t j = 0;
   double tangential_spring_m = 0;  // xi: accumulated tangential displacement
-  double rolling_i_rad = 0;        // i's rotation while in this contact (capped)
-  double rolling_j_rad = 0;        // j's (unused for a wall)
+  double rolling_rad = 0;          // the pair's relative rotation while in contact (capped)
 };
 
 /// Where a step's time goes, accumulated when profiling is on (wall seconds; never in results).
@@ -146,7 +145,8 @@ class DemWorld {
   void compute_forces(double dt_s, const std::function<void(Particles&)>& external);
 
   ContactParams params_;
-  double zeta_ = 0;  // params_.damping_ratio()
+  double zeta_ = 0;           // params_.damping_ratio()
+  double sqrt_kt_ratio_ = 0;  // sqrt(k_t / k_n): the tangential dashpot from the normal one
   double gravity_;
   std::vector<Wall> walls_;
   Particles p_;
@@ -168,8 +168,7 @@ class DemWorld {
   // The grid of the last contact search.
   double grid_x0_ = 0, grid_y0_ = 0, cell_ = 1;
   std::size_t nx_ = 0, ny_ = 0;
-  std::vector<double> inv_mass_, inv_inertia_;               // 0 for a frozen particle
-  std::vector<double> rolling_stiffness_, rolling_damping_;  // per disk: k_t r^2, its dashpot
+  std::vector<double> inv_mass_, inv_inertia_;  // 0 for a frozen particle
   std::vector<std::uint8_t> forget_;  // per particle: drop its contact history at the next search
 };
 
