@@ -140,7 +140,7 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!mm->has_activation_time_constant_s()) mm->set_activation_time_constant_s(0.01);
   if (!mm->has_deactivation_time_constant_s()) mm->set_deactivation_time_constant_s(0.04);
   auto* sim = c.mutable_simulation();
-  if (!sim->has_duration_s()) sim->set_duration_s(1.2);
+  if (!sim->has_duration_s()) sim->set_duration_s(2.0);
   if (!sim->has_body_dt_s()) sim->set_body_dt_s(1e-4);
   if (!sim->has_baumgarte_alpha_per_s()) sim->set_baumgarte_alpha_per_s(10.0);
   if (!sim->has_baumgarte_beta_per_s()) sim->set_baumgarte_beta_per_s(10.0);
@@ -151,7 +151,12 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!sim->has_joint_load_filter_s()) sim->set_joint_load_filter_s(0.03);
   check_range("simulation.joint_load_filter_s", sim->joint_load_filter_s(), 0.0, 0.1);
   check_range("simulation.duration_s", sim->duration_s(), 1e-3, 60.0);
-  check_range("simulation.control_spacing_s", sim->control_spacing_s(), 1e-3, sim->duration_s());
+  if (!sim->has_control_duration_s()) sim->set_control_duration_s(std::min(1.2, sim->duration_s()));
+  check_range("simulation.control_duration_s", sim->control_duration_s(), 1e-3, sim->duration_s());
+  check_range("simulation.control_spacing_s", sim->control_spacing_s(), 1e-3,
+              sim->control_duration_s());
+  if (!sim->has_rest_speed_mps()) sim->set_rest_speed_mps(0.05);
+  check_range("simulation.rest_speed_mps", sim->rest_speed_mps(), 0.0, 10.0);
 
   auto* sand = c.mutable_sand();
   if (!sand->has_mode()) sand->set_mode(v1::FLOATING);
@@ -159,14 +164,14 @@ void fill_longjump_defaults(RunConfig& c) {
     fail("sand.mode", "unspecified", "FLOATING, FULL, NONE");
   if (!sand->has_min_radius_m()) sand->set_min_radius_m(0.008);
   if (!sand->has_max_radius_m()) sand->set_max_radius_m(0.012);
-  if (!sand->has_particle_density_kg_m3()) sand->set_particle_density_kg_m3(2650);
+  if (!sand->has_particle_density_kg_m3()) sand->set_particle_density_kg_m3(2100);
   if (!sand->has_out_of_plane_depth_m()) sand->set_out_of_plane_depth_m(0.02);
   if (!sand->has_normal_stiffness_n_per_m()) sand->set_normal_stiffness_n_per_m(1e6);
   if (!sand->has_tangential_stiffness_ratio()) sand->set_tangential_stiffness_ratio(2.0 / 7.0);
   if (!sand->has_restitution()) sand->set_restitution(0.4);
   if (!sand->has_friction()) sand->set_friction(0.5);
-  if (!sand->has_rolling_friction()) sand->set_rolling_friction(0.22);
-  if (!sand->has_pour_friction()) sand->set_pour_friction(0.1);
+  if (!sand->has_rolling_friction()) sand->set_rolling_friction(0.35);
+  if (!sand->has_pour_friction()) sand->set_pour_friction(0.5);
   if (!sand->has_steps_per_contact()) sand->set_steps_per_contact(20);
   if (!sand->has_pit_depth_m()) sand->set_pit_depth_m(0.3);
   if (!sand->has_pit_start_m()) sand->set_pit_start_m(2.5);
@@ -175,14 +180,14 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!sand->has_window_lead_m()) sand->set_window_lead_m(1.2);
   if (!sand->has_window_rear_margin_m()) sand->set_window_rear_margin_m(0.3);
   if (!sand->has_bed_seed()) sand->set_bed_seed(1);
-  if (!sand->has_settle_time_limit_s()) sand->set_settle_time_limit_s(2.0);
+  if (!sand->has_settle_time_limit_s()) sand->set_settle_time_limit_s(4.0);
   if (!sand->has_settle_speed_mps()) sand->set_settle_speed_mps(0.005);
   if (!sand->has_body_stiffness_n_per_m()) sand->set_body_stiffness_n_per_m(1e6);
   if (!sand->has_body_restitution()) sand->set_body_restitution(0.2);
   if (!sand->has_body_friction()) sand->set_body_friction(0.6);
   if (!sand->has_body_width_m()) sand->set_body_width_m(0.3);
   if (!sand->has_coupling_margin_m()) sand->set_coupling_margin_m(0.05);
-  if (!sand->has_escape_distance_m()) sand->set_escape_distance_m(10.0);
+  if (!sand->has_escape_distance_m()) sand->set_escape_distance_m(30.0);
 }
 
 // Parses a mutation rate "1/L" or a decimal in [0, 1]; returns NaN for "1/L".

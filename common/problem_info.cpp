@@ -26,7 +26,8 @@ ProblemInfo problem_info(const RunConfig& effective) {
     // One gene per control point of every muscle (paper: 19 x 7 at t = 0, 0.2, ..., 1.2 s).
     const auto& sim = effective.simulation();
     const auto points =
-        static_cast<std::size_t>(std::llround(sim.duration_s() / sim.control_spacing_s())) + 1;
+        static_cast<std::size_t>(std::llround(sim.control_duration_s() / sim.control_spacing_s())) +
+        1;
     info.layout.genes = static_cast<std::size_t>(effective.body().muscles_size()) * points;
     for (const int o : effective.objectives()) {
       switch (o) {

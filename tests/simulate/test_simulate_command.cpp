@@ -70,7 +70,7 @@ TEST_F(Simulate, ZeroActivationWritesOpenSimStorageAndObjectives) {
       EXPECT_EQ(std::count(line.begin(), line.end(), '\t') + 1, columns) << name;
     }
     EXPECT_EQ(data_rows, rows) << name;
-    EXPECT_GT(rows, 200) << name;  // every 5 ms over 1.2 s
+    EXPECT_GT(rows, 200) << name;  // every 5 ms over 2 s
   }
   const auto j = nlohmann::json::parse(read(out / "objectives.json"));
   EXPECT_EQ(j["status"], "OK");
@@ -78,7 +78,7 @@ TEST_F(Simulate, ZeroActivationWritesOpenSimStorageAndObjectives) {
   EXPECT_LT(j["first_contact"]["time_s"].get<double>(), 0.85);
   EXPECT_EQ(j["objectives"]["effort"].get<double>(), 0.0);
   EXPECT_GT(j["objectives"]["distance_m"].get<double>(), 5.0);
-  EXPECT_EQ(j["counters"]["steps"].get<int>(), 12000);
+  EXPECT_EQ(j["counters"]["steps"].get<int>(), 20000);  // 2 s at 0.1 ms (no sand: no rest)
 }
 
 TEST_F(Simulate, GenomeFileGivesTheSameAsItsConstant) {

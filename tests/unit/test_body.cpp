@@ -261,10 +261,33 @@ TEST(Body, ActivationDynamicsDelaysTheRise) {
   ASSERT_TRUE(out.ok) << out.error;
   // From a = 0 under u = 1: a = 1 - exp(-t / tau), so
   // integral of a^2 = T - 2 tau (1 - e^(-T/tau)) + tau/2 (1 - e^(-2T/tau)).
-  const double tau = m.activation_tau_s, t = m.duration_s;
+  const double tau = m.activation_tau_s, t = m.control_duration_s;  // J2's span
   const double integral =
       t - 2 * tau * (1 - std::exp(-t / tau)) + tau / 2 * (1 - std::exp(-2 * t / tau));
   EXPECT_NEAR(out.effort, 19.0 * integral / t, 1e-9);
+}
+
+// J2 is the effort over the controls' span (DESIGN.md: t_f = 1.2 s, the paper's evaluation
+// time), however long the simulation runs on holding the last control value: a genome whose
+// last knot is 1 and the others 0 gives the same J2 simulated for 1.2 s or 2 s, though the
+// muscles are fully active from 1.2 s to 2 s in the longer one.
+TEST(Body, EffortIsOverTheControlSpanWhateverTheDuration) {
+  const auto effort_for = [](double duration_s) {
+    const BodyModel m = build_body_model(paper_config([&](RunConfig& c) {
+      c.mutable_simulation()->set_duration_s(duration_s);
+      c.mutable_simulation()->set_control_duration_s(1.2);
+      c.mutable_sand()->set_mode(v1::NONE);
+    }));
+    const std::size_t points = m.control_points_per_muscle();
+    std::vector<double> genes(m.muscles.size() * points, 0.0);
+    for (std::size_t i = 0; i < m.muscles.size(); ++i) genes[i * points + points - 1] = 1.0;
+    const FlightOutcome out = simulate_flight(m, controls_from_genes(m, genes), {});
+    EXPECT_EQ(points, 7u);
+    return out.effort;
+  };
+  const double short_run = effort_for(1.2), long_run = effort_for(2.0);
+  EXPECT_GT(short_run, 0.0);
+  EXPECT_EQ(short_run, long_run);
 }
 
 TEST(Body, DivergenceIsAFailedOutcomeWithAReason) {

@@ -12,9 +12,9 @@ RunConfig effective_preset(const std::string& name) {
   return make_effective(load_preset(name));
 }
 
-// The message of the ConfigError thrown by make_effective for `text` layered on the zdt1 preset.
-std::string error_for(const std::string& text) {
-  RunConfig c = load_preset("zdt1");
+// The message of the ConfigError thrown by make_effective for `text` layered on a preset.
+std::string error_for(const std::string& text, const std::string& preset = "zdt1") {
+  RunConfig c = load_preset(preset);
   overlay(c, parse_textproto(text, "test"));
   try {
     make_effective(c);
@@ -165,6 +165,21 @@ TEST(Config, TextRoundTripIsExact) {
   const RunConfig b = parse_textproto(to_textproto(a), "round trip");
   EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
   EXPECT_EQ(config_hash(a), config_hash(make_effective(b)));
+}
+
+// The landing may run on past the controls (issue 8): the genome keeps the paper's 7 knots per
+// muscle over 1.2 s whatever duration_s is, and a control span longer than the simulation, or
+// a negative rest speed, is refused naming the field.
+TEST(Config, ControlSpanIsApartFromTheSimulatedDuration) {
+  RunConfig c = load_preset("paper-case1");
+  c.mutable_simulation()->set_duration_s(3.0);
+  EXPECT_EQ(problem_info(make_effective(c)).layout.genes, 19u * 7u);
+  EXPECT_NE(error_for("simulation { duration_s: 1.0 control_duration_s: 1.2 }", "paper-case1")
+                .find("simulation.control_duration_s = 1.2"),
+            std::string::npos);
+  EXPECT_NE(error_for("simulation { rest_speed_mps: -1 }", "paper-case1")
+                .find("simulation.rest_speed_mps"),
+            std::string::npos);
 }
 
 TEST(ProblemInfo, ColumnsAndSenses) {

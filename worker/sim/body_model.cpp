@@ -64,9 +64,10 @@ BodyModel build_body_model(const RunConfig& effective) {
     require_finite(f + ".com_from_proximal_m", s.com_from_proximal_m());
     require_finite(f + ".rest_direction_deg", s.rest_direction_deg());
     require_non_negative(f + ".capsule_radius_m", s.capsule_radius_m());
+    require_non_negative(f + ".contact_width_m", s.contact_width_m());
     m.segments.push_back({s.name(), s.mass_kg(), s.inertia_kg_m2(), s.length_m(),
                           s.com_from_proximal_m(), s.rest_direction_deg() * kDegToRad,
-                          s.capsule_radius_m()});
+                          s.capsule_radius_m(), s.contact_width_m()});
   }
   if (body.joints_size() != body.segments_size() - 1) {
     fail("body.joints", std::to_string(body.joints_size()) + " joints",
@@ -187,10 +188,17 @@ BodyModel build_body_model(const RunConfig& effective) {
   m.trace_interval_s = sim.trace_interval_s();
   m.joint_load_filter_s = sim.joint_load_filter_s();
   require_positive("simulation.trace_interval_s", m.trace_interval_s);
-  const double intervals = m.duration_s / m.control_spacing_s;
+  m.control_duration_s = sim.control_duration_s();
+  if (!(m.control_duration_s > 0 && m.control_duration_s <= m.duration_s)) {
+    fail("simulation.control_duration_s", text(m.control_duration_s),
+         "more than 0 and at most simulation.duration_s = " + text(m.duration_s));
+  }
+  m.rest_speed_mps = sim.rest_speed_mps();
+  require_non_negative("simulation.rest_speed_mps", m.rest_speed_mps);
+  const double intervals = m.control_duration_s / m.control_spacing_s;
   if (std::abs(intervals - std::round(intervals)) > 1e-9) {
     fail("simulation.control_spacing_s", text(m.control_spacing_s),
-         "a whole fraction of simulation.duration_s = " + text(m.duration_s));
+         "a whole fraction of simulation.control_duration_s = " + text(m.control_duration_s));
   }
   return m;
 }

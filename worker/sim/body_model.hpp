@@ -33,6 +33,7 @@ struct Segment {
   double com_from_proximal_m = 0;
   double rest_direction_rad = 0;
   double capsule_radius_m = 0;
+  double contact_width_m = 0;  // across the body, for the sand's forces; 0: sand.body_width_m
 };
 
 /// A joint parent that is the fixed world rather than a segment.
@@ -79,6 +80,8 @@ struct BodyModel {
   double baumgarte_beta_per_s = 0;
   double max_joint_separation_m = 1e-3;
   double control_spacing_s = 0.2;
+  double control_duration_s = 1.2;  // the knots span [0, this]; J2 is the effort over it
+  double rest_speed_mps = 0.05;     // after contact and the last knot: at rest below this
   double trace_interval_s = 0.005;
   double joint_load_filter_s = 0.01;
   /// Body steps in the J3 filter window (at least 1).
@@ -89,7 +92,7 @@ struct BodyModel {
 
   std::size_t dof() const { return 3 * segments.size(); }
   std::size_t control_points_per_muscle() const {
-    return static_cast<std::size_t>(duration_s / control_spacing_s + 0.5) + 1;
+    return static_cast<std::size_t>(control_duration_s / control_spacing_s + 0.5) + 1;
   }
   int segment_index(const std::string& name) const;  // -1 if none
   int joint_index(const std::string& name) const;    // -1 if none

@@ -266,7 +266,7 @@ FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
       record_sample(model, state.t_s, state.q, state, *options.trace);
   }
   if (!out.touched_down) out.distance_m = 0;
-  out.effort = state.effort_integral / model.duration_s;
+  out.effort = monitor.effort(state);
   out.peak_joint_load_N = monitor.peak_joint_load_N();
   out.max_joint_separation_m = monitor.max_joint_separation_m();
   out.final_state = std::move(state);
@@ -294,12 +294,30 @@ StepMonitor::StepMonitor(const BodyModel& model, FlightTrace* trace)
       trace_every_(std::max<std::uint64_t>(
           1, static_cast<std::uint64_t>(std::llround(model.trace_interval_s / model.body_dt_s)))),
       loaded_(load_joints(model)),
-      peaks_(loaded_.size(), MovingPeak(model.joint_load_filter_steps())) {}
+      peaks_(loaded_.size(), MovingPeak(model.joint_load_filter_steps())),
+      control_end_step_(
+          static_cast<std::uint64_t>(std::llround(model.control_duration_s / model.body_dt_s))),
+      rest_hold_steps_(static_cast<std::uint64_t>(std::llround(kRestHold_s / model.body_dt_s))) {}
+
+double StepMonitor::effort(const BodyState& final_state) const {
+  const double integral = effort_captured_ ? effort_integral_at_end_ : final_state.effort_integral;
+  return integral / model_.control_duration_s;
+}
 
 std::string StepMonitor::after_step(std::uint64_t step, double t0_s,
                                     const std::vector<double>& q_start, const BodyState& state,
                                     const BodyIntegrator& integrator, bool touched) {
   if (trace_ && step % trace_every_ == 0) record_sample(model_, t0_s, q_start, state, *trace_);
+  if (step + 1 == control_end_step_) {
+    effort_captured_ = true;
+    effort_integral_at_end_ = state.effort_integral;
+  }
+  if (touched && step + 1 >= control_end_step_ && model_.rest_speed_mps > 0) {
+    double fastest = 0;
+    for (std::size_t s = 0; s < model_.segments.size(); ++s)
+      fastest = std::max(fastest, std::hypot(state.v[3 * s], state.v[3 * s + 1]));
+    rest_steps_ = fastest < model_.rest_speed_mps ? rest_steps_ + 1 : 0;
+  }
   if (touched) {
     for (std::size_t k = 0; k < loaded_.size(); ++k) {
       peaks_[k].add(axial_joint_force(model_, q_start, state.reaction_N,

@@ -118,6 +118,13 @@ class StepMonitor {
                          const BodyState& state, const BodyIntegrator& integrator, bool touched);
   double peak_joint_load_N() const { return peak_; }
   double max_joint_separation_m() const { return max_separation_; }
+  /// J2: the effort integral over the control span [0, control_duration_s], over its length
+  /// (the integral so far if the evaluation ended before it).
+  double effort(const BodyState& final_state) const;
+  /// True once, after the first contact and the last control knot, every segment's centre of
+  /// mass has moved slower than rest_speed_mps for kRestHold_s: the landing is over.
+  bool at_rest() const { return rest_steps_ >= rest_hold_steps_; }
+  static constexpr double kRestHold_s = 0.1;
 
  private:
   const BodyModel& model_;
@@ -127,6 +134,10 @@ class StepMonitor {
   std::vector<MovingPeak> peaks_;
   double peak_ = 0;
   double max_separation_ = 0;
+  std::uint64_t control_end_step_;  // steps in the control span
+  bool effort_captured_ = false;
+  double effort_integral_at_end_ = 0;
+  std::uint64_t rest_steps_ = 0, rest_hold_steps_;
 };
 
 /// Appends one sample of the body (positions q at t_s, derived fields from `derived`).

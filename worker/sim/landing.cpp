@@ -72,7 +72,7 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
       const CapsulePush f = push_sand(pit->world(), p, sand.body, max_disk_radius, motion);
       if (f.contacts == 0) continue;
       out.contacts += f.contacts;
-      const double scale = sand.body.width_scale;
+      const double scale = sand.body.scale_for(seg.contact_width_m);
       external[3 * s] += scale * f.fx_N;
       external[3 * s + 1] += scale * f.fy_N;
       external[3 * s + 2] += scale * f.torque_Nm;
@@ -170,6 +170,7 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
       rear = std::min({rear, cap.ax - r, cap.bx - r});
     }
     pit->follow(front, rear, state.t_s);
+    if (monitor.at_rest()) break;  // the landing is over: nothing more will change
     if (std::string why = pit->escaped(); !why.empty()) {
       out.error = why + " at t = " + std::to_string(state.t_s) + " s";
       break;
@@ -191,7 +192,7 @@ LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
   out.peak_joint_load_N = monitor.peak_joint_load_N();
   out.max_joint_separation_m = monitor.max_joint_separation_m();
   if (!out.touched_sand) out.distance_m = 0;
-  out.effort = state.effort_integral / body.duration_s;
+  out.effort = monitor.effort(state);
   return out;
 }
 

@@ -22,7 +22,13 @@ struct BodySandContact {
   double stiffness_N_per_m = 1e6;
   double damping_ratio = 0.5;  // zeta from body_restitution
   double friction = 0.6;
-  double width_scale = 15;  // body width / out-of-plane depth: slab forces to body forces
+  double width_scale = 15;     // body width / out-of-plane depth: slab forces to body forces
+  double slab_depth_m = 0.02;  // the slab's out-of-plane depth
+
+  /// Slab forces to body forces for a segment `width_m` across (0: the body's width).
+  double scale_for(double width_m) const {
+    return width_m > 0 ? width_m / slab_depth_m : width_scale;
+  }
 };
 
 struct SandModel {
