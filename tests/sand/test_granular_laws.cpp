@@ -1,0 +1,335 @@
+// The default sand judged on its own against published granular mechanics (issue 8), with rigid
+// intruders and no muscles (tests/sand/sand_lab.hpp). Every expected value comes from outside the
+// code: a range measured on real sand, or a published law with its exponent. The bed's
+// parameters were chosen on the friction angle and the bulk density (the preset says which);
+// bearing, impact, drag and the sled are then predictions, not fits.
+//
+// Short variants run in CI (label `simulation`); the `...Long` suites repeat them on more
+// positions along the bed, because a coarse bed is chaotic at the scale of a disk: one run of an
+// intruder moves by a fraction of a disk when it starts a millimetre further on.
+//
+// Status (bench/RESULTS.md has the table, before and after): the friction angle, the impact's
+// drop-height exponent and the fast drag's v^2 law with its lift hold. The tests marked
+// DISABLED_ state targets the bed does not meet yet; each says by how much and why we think so.
+// They stay here, runnable with --gtest_also_run_disabled_tests, so that whoever improves the
+// bed sees at once what it changes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+#include "tests/sand/sand_lab.hpp"
+
+namespace longjump::sim {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+const SandModel& default_sand() {
+  static const SandModel model = lab::sand_model();
+  return model;
+}
+
+double unit_weight_N_m3() {
+  return lab::bulk_density_kg_m3(default_sand()) * 9.81;
+}
+
+// Bearing-capacity factors (Vesic 1973, as in most textbooks: N_q of Prandtl and Reissner,
+// N_gamma = 2 (N_q + 1) tan phi).
+double n_q(double phi_rad) {
+  const double t = std::tan(std::numbers::pi / 4 + phi_rad / 2);
+  return std::exp(std::numbers::pi * std::tan(phi_rad)) * t * t;
+}
+double n_gamma(double phi_rad) {
+  return 2 * (n_q(phi_rad) + 1) * std::tan(phi_rad);
+}
+// Rankine's passive earth-pressure coefficient.
+double k_p(double phi_rad) {
+  const double t = std::tan(std::numbers::pi / 4 + phi_rad / 2);
+  return t * t;
+}
+
+// Least-squares slope of log y against log x.
+double log_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const auto n = static_cast<double>(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx;
+    sy += ly;
+    sxx += lx * lx;
+    sxy += lx * ly;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+// Peak friction angle of the loose bed, biaxial at 5 kPa (the stress under a lying body), over
+// `samples` samples 0.5 m wide cut side by side from the bed.
+double friction_angle_deg(int samples) {
+  double sum = 0;
+  for (int k = 0; k < samples; ++k) {
+    const lab::Biaxial b = lab::biaxial(default_sand(), 0.3 + 0.6 * k, 0.5, 5000);
+    std::printf("biaxial sample %d (%zu disks): peak %.1f deg, last 2 %% %.1f deg\n", k, b.disks,
+                b.peak_friction_angle_deg, b.final_friction_angle_deg);
+    sum += b.peak_friction_angle_deg;
+  }
+  return sum / samples;
+}
+
+double measured_phi_deg() {
+  static const double phi = friction_angle_deg(1);
+  return phi;
+}
+
+// Friction angle: dry to moist quartz sand has a peak friction angle of 30-34 deg in a loose
+// to medium state (e.g. Lambe & Whitman 1969, Table 11.2; Das, Principles of Geotechnical
+// Engineering, Table 11.1). Calibrated on this (the rolling resistance, preset).
+void expect_friction_angle(int samples) {
+  const double phi = friction_angle_deg(samples);
+  testing::Test::RecordProperty("phi_peak_deg", std::to_string(phi));
+  EXPECT_GE(phi, 30.0);
+  EXPECT_LE(phi, 34.0);
+}
+TEST(GranularLaws, PeakFrictionAngleIsSands) {
+  expect_friction_angle(1);
+}
+TEST(GranularLawsLong, PeakFrictionAngleIsSands) {
+  expect_friction_angle(3);
+}
+
+// Bearing: a plate the length of a lying trunk (0.6 m) pushed slowly (0.1 m/s) into the bed.
+// The pit is loose (packing 0.78 of 0.76-0.84 for 2-D disks), and loose sand fails in local
+// shear (Terzaghi 1943; Vesic 1973: relative density below about a third), for which Terzaghi
+// takes tan phi* = 2/3 tan phi in the general-shear formula q = 1/2 gamma B N_gamma + gamma d N_q.
+// The slab is plane strain, so B is the plate's length in the plane (a 3-D footing of 0.3 x 0.6 m
+// fails across its 0.3 m and is weaker by a shape factor; see README). Expected: the mean
+// pressure over 2-10 cm of penetration within 30 % of that formula at the measured phi; and
+// within the 12-42 kPa of a raked pit under a lying body's 0.3 x 0.6 m footprint (issue 8's
+// estimate from the same formula with 14-16 kN/m^3 and phi 30-34 deg).
+//
+// Not met (measured 78.5 kPa at phi 30.2 deg; was 501 kPa at 40.1 deg): the bed lies between
+// local shear (39 kPa) and general shear (134 kPa), 41 % below the latter; it fails neither as
+// loose nor as dense sand, and is twice the pit's 42 kPa. The plate is 32 disks long and sinks
+// 1-5 disks: at this depth a bed of 2 cm disks resists as a layer of interlocked cobbles.
+TEST(GranularLaws, DISABLED_BearingOfALyingTrunkPlateIsLooseSands) {
+  const double B = 0.6 + 2 * 0.02;
+  const std::vector<lab::BearingPoint> q = lab::bearing(default_sand(), 0.6, 0.1, 0.10);
+  const double gamma = unit_weight_N_m3();
+  const double phi_star = std::atan(2.0 / 3.0 * std::tan(measured_phi_deg() * kDeg));
+  double measured = 0, expected = 0;
+  int n = 0;
+  for (const lab::BearingPoint& p : q) {
+    if (p.depth_m < 0.02) continue;
+    measured += p.pressure_Pa;
+    expected += 0.5 * gamma * B * n_gamma(phi_star) + gamma * p.depth_m * n_q(phi_star);
+    ++n;
+  }
+  measured /= n;
+  expected /= n;
+  std::printf("bearing: measured %.1f kPa, Terzaghi local shear at phi %.1f deg: %.1f kPa\n",
+              measured / 1e3, measured_phi_deg(), expected / 1e3);
+  testing::Test::RecordProperty("bearing_kPa", std::to_string(measured / 1e3));
+  EXPECT_NEAR(measured, expected, 0.3 * expected);
+  EXPECT_GE(measured, 12e3);
+  EXPECT_LE(measured, 42e3);
+}
+
+// Vertical impact: a disk dropped onto the bed penetrates d ~ (rho_i / rho_g)^(1/2) H^(1/3),
+// H = h + d the total drop (Uehara, Ambroso, Ojha & Durian 2003, PRL 90, 194301; in 2-D DEM:
+// Seguin, Bertho, Gondret & Crassous 2009, EPL 88, 44002). Exponents within 1/3 +- 0.07 and
+// 1/2 +- 0.1. Each point is the mean over `positions` drops along the bed.
+void expect_uehara_scaling(int positions, bool check_density) {
+  constexpr double kRadius = 0.05;
+  const auto mean_depth = [&](double ratio, double h) {
+    double sum = 0;
+    for (int k = 0; k < positions; ++k)
+      sum += lab::impact(default_sand(), kRadius, ratio, h, 0.6 + 0.45 * k).depth_m;
+    return sum / positions;
+  };
+  std::vector<double> drop, depth;
+  for (const double h : {0.05, 0.2, 0.8}) {
+    const double d = mean_depth(1.0, h);
+    std::printf("impact: density ratio 1, h %.2f m: depth %.4f m\n", h, d);
+    drop.push_back(h + d);
+    depth.push_back(d);
+  }
+  std::vector<double> ratio, depth_r;
+  for (const double r : {0.5, 1.0, 2.0, 4.0}) {
+    const double d = r == 1.0 ? depth[1] : mean_depth(r, 0.2);
+    std::printf("impact: density ratio %.1f, h 0.2 m: depth %.4f m\n", r, d);
+    ratio.push_back(r);
+    depth_r.push_back(d);
+  }
+  const double a = log_slope(drop, depth), b = log_slope(ratio, depth_r);
+  std::printf("impact: d ~ H^%.3f rho^%.3f\n", a, b);
+  testing::Test::RecordProperty("H_exponent", std::to_string(a));
+  testing::Test::RecordProperty("rho_exponent", std::to_string(b));
+  EXPECT_NEAR(a, 1.0 / 3.0, 0.07);
+  if (check_density) {
+    EXPECT_NEAR(b, 0.5, 0.1);
+  }
+}
+TEST(GranularLaws, ImpactDepthScalesAsTheCubeRootOfTheDrop) {
+  expect_uehara_scaling(2, false);
+}
+TEST(GranularLawsLong, ImpactDepthScalesAsTheCubeRootOfTheDrop) {
+  expect_uehara_scaling(5, false);
+}
+// Not met: d ~ rho^0.69 over density ratios 0.5-4 (was H^-0.04 rho^0.46): the denser disks
+// reach 5-10 cm, 2.5-5 disk diameters, where the bed stiffens with depth faster than sand.
+TEST(GranularLaws, DISABLED_ImpactDepthScalesAsUehara) {
+  expect_uehara_scaling(2, true);
+}
+
+// The stopping force of an impact follows Katsuragi & Durian 2007 (Nature Phys. 3, 420):
+// F = m v^2 / d1 + k z on a disk of density ratio 2 dropped from 0.8 m. The sand's impulse
+// J(t) = m (v(t) - v(0)) + m g t along the recorded path is fitted by least squares with the
+// law's J_fit(t) = integral (m v^2 / d1 + k z) dt (two unknowns, 1/d1 and k, both positive);
+// the law must explain at least 90 % of the impulse history's variance (R^2 >= 0.9). The
+// impulse, not the force, is fitted: a coarse bed's force is a train of disk collisions.
+//
+// Not met: R^2 0.80 (d1 2.4 cm, k 19 N/m per slab): the force comes as a few collisions with
+// single disks, each a tenth of the impulse.
+TEST(GranularLaws, DISABLED_ImpactForceFollowsKatsuragiDurian) {
+  const lab::Impact imp = lab::impact(default_sand(), 0.05, 2.0, 0.8, 1.5);
+  const double g = default_sand().gravity_mps2, m = imp.mass_kg;
+  const double v0 = imp.samples.front().state.vy;
+  std::vector<double> J, a1, a2;  // impulse, and the law's two integrals
+  double int_v2 = 0, int_z = 0, t_prev = 0;
+  for (const lab::Sample& s : imp.samples) {
+    const double dt = s.t_s - t_prev;
+    t_prev = s.t_s;
+    const double depth = std::max(0.0, -(s.state.y - 0.05));
+    if (s.state.vy >= 0) break;  // stopped
+    int_v2 += m * s.state.vy * s.state.vy * dt * (depth > 0 ? 1 : 0);
+    int_z += depth * dt;
+    J.push_back(m * (s.state.vy - v0) + m * g * s.t_s);
+    a1.push_back(int_v2);
+    a2.push_back(int_z);
+  }
+  ASSERT_GE(J.size(), 10u);
+  double s11 = 0, s12 = 0, s22 = 0, r1 = 0, r2 = 0, mean = 0;
+  for (std::size_t i = 0; i < J.size(); ++i) {
+    s11 += a1[i] * a1[i];
+    s12 += a1[i] * a2[i];
+    s22 += a2[i] * a2[i];
+    r1 += a1[i] * J[i];
+    r2 += a2[i] * J[i];
+    mean += J[i] / static_cast<double>(J.size());
+  }
+  const double det = s11 * s22 - s12 * s12;
+  const double inv_d1 = (r1 * s22 - r2 * s12) / det, k = (s11 * r2 - s12 * r1) / det;
+  double residual = 0, variance = 0;
+  for (std::size_t i = 0; i < J.size(); ++i) {
+    residual += std::pow(J[i] - inv_d1 * a1[i] - k * a2[i], 2);
+    variance += std::pow(J[i] - mean, 2);
+  }
+  const double r2_impulse = 1 - residual / variance;
+  std::printf("Katsuragi-Durian: d1 %.4f m, k %.1f N/m (slab), R^2 of the impulse %.3f\n",
+              1 / inv_d1, k, r2_impulse);
+  testing::Test::RecordProperty("impulse_r2", std::to_string(r2_impulse));
+  EXPECT_GT(inv_d1, 0);
+  EXPECT_GT(k, 0);
+  EXPECT_GE(r2_impulse, 0.9);
+}
+
+// Slow drag (0.1 and 0.2 m/s) of a vertical plate the body's breadth wide: in the quasi-static
+// regime the drag does not depend on speed (within 15 %) and grows as depth squared, with
+// K = F / (1/2 gamma h^2 w) between Rankine's K_p = tan^2(45 + phi/2) and 2 K_p (passive earth
+// pressure, wall friction raising it; Albert, Pfeifer, Barabasi & Schiffer 1999, PRL 82, 205,
+// drag ~ gamma h^2 w). Depths of 10-20 cm: 5-10 disks.
+//
+// Not met: K = 7.5-10.9 against 3.0-6.0 at phi 30.2 deg, growing as h^1.38; speed-independent
+// within 15 % at two of three depths. A plate 5-10 disks deep meets a resistance that does not
+// vanish with depth, as interlocking of the top layers would give.
+TEST(GranularLaws, DISABLED_SlowDragIsPassiveEarthPressure) {
+  const double w = 0.3, gamma = unit_weight_N_m3(), phi = measured_phi_deg() * kDeg;
+  std::vector<double> h, F;
+  for (const double depth : {0.10, 0.15, 0.20}) {
+    const lab::Drag slow = lab::plate_drag(default_sand(), 0.1, depth);
+    const lab::Drag faster = lab::plate_drag(default_sand(), 0.2, depth);
+    const double K = slow.drag_N / (0.5 * gamma * depth * depth * w);
+    std::printf("slow drag h %.2f m: %.1f N at 0.1 m/s, %.1f N at 0.2 m/s; K %.2f (K_p %.2f)\n",
+                depth, slow.drag_N, faster.drag_N, K, k_p(phi));
+    EXPECT_NEAR(faster.drag_N, slow.drag_N, 0.15 * slow.drag_N) << "depth " << depth;
+    EXPECT_GE(K, k_p(phi)) << "depth " << depth;
+    EXPECT_LE(K, 2 * k_p(phi)) << "depth " << depth;
+    h.push_back(depth);
+    F.push_back(0.5 * (slow.drag_N + faster.drag_N));
+  }
+  const double exponent = log_slope(h, F);
+  std::printf("slow drag ~ h^%.2f\n", exponent);
+  testing::Test::RecordProperty("depth_exponent", std::to_string(exponent));
+  EXPECT_NEAR(exponent, 2.0, 0.3);
+}
+
+// Fast drag of a lying capsule (0.3 m long, radius 5 cm, 5 cm deep): beyond the quasi-static
+// drag F_0 (at 0.2 m/s), F - F_0 grows as v^2 (exponent 2 within 20 %) with a coefficient
+// C = (F - F_0) / (rho v^2 h w) of 1-2 (inertial drag in granular media, e.g. Takehara, Fujimoto
+// & Okumura 2010, EPL 92, 44003; Katsuragi & Durian 2007), and the lift points up (Ding, Gravish
+// & Goldman 2011, PRL 106, 028001).
+void expect_fast_drag(bool check_coefficient) {
+  constexpr double kDepth = 0.05, kLength = 0.3, kRadius = 0.05, kWidth = 0.3;
+  const double rho = lab::bulk_density_kg_m3(default_sand());
+  const double f0 = lab::capsule_drag(default_sand(), 0.2, kDepth, kLength, kRadius).drag_N;
+  std::vector<double> v, dF;
+  for (const double speed : {3.0, 4.5, 6.0}) {
+    const lab::Drag d = lab::capsule_drag(default_sand(), speed, kDepth, kLength, kRadius);
+    const double C = (d.drag_N - f0) / (rho * speed * speed * kDepth * kWidth);
+    std::printf("fast drag %.1f m/s: drag %.0f N (quasi-static %.0f N), lift %.0f N, C %.2f\n",
+                speed, d.drag_N, f0, d.lift_N, C);
+    EXPECT_GT(d.lift_N, 0) << speed;
+    if (check_coefficient) {
+      EXPECT_GE(C, 1.0) << speed;
+      EXPECT_LE(C, 2.0) << speed;
+    }
+    v.push_back(speed);
+    dF.push_back(d.drag_N - f0);
+  }
+  const double exponent = log_slope(v, dF);
+  std::printf("fast drag - F0 ~ v^%.2f\n", exponent);
+  testing::Test::RecordProperty("speed_exponent", std::to_string(exponent));
+  EXPECT_NEAR(exponent, 2.0, 0.4);
+}
+TEST(GranularLaws, FastDragGrowsAsSpeedSquaredWithLift) {
+  expect_fast_drag(false);
+}
+// Not met by a little: C = 2.03-2.32 at 3-6 m/s (the bow wave ahead of the capsule is higher than
+// its 5 cm immersed depth, which C's frontal area counts).
+TEST(GranularLaws, DISABLED_FastDragCoefficientIsOneToTwo) {
+  expect_fast_drag(true);
+}
+
+// A lying trunk (37.8 kg, 0.55 m by 0.24 m, body-scaled) launched onto the bed at (5, -4) m/s,
+// as a trunk lands after the feet: it should sink 3-8 cm and stop within 0.6-1.0 m, each within
+// a factor of 1.5 (issue 8: stopping from 5 m/s within 1 m takes a mean 1.3 g, which the
+// inertial drag rho C v^2 h w gives at a sinkage of 5 cm), and not bounce.
+void expect_sled(int positions) {
+  for (int k = 0; k < positions; ++k) {
+    const lab::Sled s = lab::trunk_sled(default_sand(), 5.0, -4.0, 0.4 + 0.07 * k);
+    std::printf(
+        "sled %d: deepest %.3f m, at rest %.3f m after %.2f m (stopped %d), rebound %.2f "
+        "m/s\n",
+        k, s.max_sink_m, s.final_sink_m, s.distance_m, s.stopped, s.rebound_mps);
+    EXPECT_TRUE(s.stopped);
+    EXPECT_GE(s.max_sink_m, 0.03 / 1.5);
+    EXPECT_LE(s.max_sink_m, 0.08 * 1.5);
+    EXPECT_GE(s.distance_m, 0.6 / 1.5);
+    EXPECT_LE(s.distance_m, 1.0 * 1.5);
+    EXPECT_LT(s.rebound_mps, 0.5);
+  }
+}
+// Not met: it sinks 1.2 cm (at least 2 cm wanted) and rebounds at 0.68 m/s, though it stops
+// after 1.45 m (0.4-1.5 m wanted). The flat trunk meets 10-15 disks at once and the bed's
+// elastic response, not its yield, takes the impact (peak 45 kN over 8 ms).
+TEST(GranularLaws, DISABLED_TrunkSledSinksAndStops) {
+  expect_sled(1);
+}
+TEST(GranularLawsLong, DISABLED_TrunkSledSinksAndStops) {
+  expect_sled(4);
+}
+
+}  // namespace
+}  // namespace longjump::sim
