@@ -10,6 +10,7 @@
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/body_state.hpp"
 #include "worker/sim/flight.hpp"
+#include "worker/sim/moving_peak.hpp"
 #include "worker/sim/multibody.hpp"
 
 namespace longjump::sim {
@@ -189,9 +190,16 @@ TEST(Body, Rk4IsFourthOrder) {
   EXPECT_NEAR(e2 / e3, 16.0, 3.0) << e2 << " " << e3;
 }
 
-TEST(Body, HangingBodyCarriesExactlyItsWeight) {
-  // The body hangs from a world pin at the upper body's top; everything at rest, straight down.
-  BodyModel m = build_body_model(paper_config());
+// The body hung from a world pin at the upper body's top, every segment straight down and at
+// rest: `q` its positions, the pin the model's first joint.
+struct Hanging {
+  BodyModel model;
+  std::vector<double> q;
+};
+
+Hanging hanging_body() {
+  Hanging h{build_body_model(paper_config()), {}};
+  BodyModel& m = h.model;
   for (auto& seg : m.segments) seg.rest_direction_rad = -std::numbers::pi / 2;  // all hanging
   Joint pin;
   pin.name = "pin";
@@ -206,8 +214,8 @@ TEST(Body, HangingBodyCarriesExactlyItsWeight) {
   }
   m.joints.insert(m.joints.begin(), pin);
   // A chain pinned at the top: upper body, then the rest hanging off it at their joint points.
-  std::vector<double> q(m.dof(), 0.0);
-  q[0] = 0.0;
+  std::vector<double>& q = h.q;
+  q.assign(m.dof(), 0.0);
   q[1] = 2.0 - m.segments[0].com_from_proximal_m;
   for (std::size_t j = 1; j < m.joints.size(); ++j) {
     const Joint& jt = m.joints[j];
@@ -217,21 +225,70 @@ TEST(Body, HangingBodyCarriesExactlyItsWeight) {
     q[3 * jt.child] = at.x - off.x;
     q[3 * jt.child + 1] = at.y - off.y;
   }
+  return h;
+}
+
+// The joint reactions of a hanging body at rest under gravity g (negative: pulling up).
+std::vector<double> hanging_reactions(const Hanging& h, double gravity_mps2) {
+  const BodyModel& m = h.model;
   std::vector<double> v(m.dof(), 0.0), applied(m.dof(), 0.0), qdd(m.dof()),
       lambda(2 * m.joints.size());
   for (std::size_t i = 0; i < m.segments.size(); ++i)
-    applied[3 * i + 1] = -m.segments[i].mass_kg * m.gravity_mps2;
+    applied[3 * i + 1] = -m.segments[i].mass_kg * gravity_mps2;
+  ConstraintSolver solver(m);
+  EXPECT_TRUE(
+      solver.accelerations(h.q.data(), v.data(), applied.data(), true, qdd.data(), lambda.data()));
+  for (const double a : qdd) EXPECT_NEAR(a, 0.0, 1e-9);
+  return lambda;
+}
+
+TEST(Body, HangingBodyCarriesExactlyItsWeight) {
+  const Hanging h = hanging_body();
+  const BodyModel& m = h.model;
   ConstraintSolver solver(m);
   for (std::size_t j = 0; j < m.joints.size(); ++j) {
-    ASSERT_LT(solver.separation(q.data(), j), 1e-12) << m.joints[j].name;
+    ASSERT_LT(solver.separation(h.q.data(), j), 1e-12) << m.joints[j].name;
   }
-  ASSERT_TRUE(
-      solver.accelerations(q.data(), v.data(), applied.data(), true, qdd.data(), lambda.data()));
+  const std::vector<double> lambda = hanging_reactions(h, m.gravity_mps2);
   const double weight = total_mass(m) * m.gravity_mps2;
   // The pin holds the body up: the child (the body) feels -lambda = +weight.
   EXPECT_NEAR(-lambda[1], weight, 1e-9 * weight);
   EXPECT_NEAR(lambda[0], 0.0, 1e-9 * weight);
-  for (const double a : qdd) EXPECT_NEAR(a, 0.0, 1e-9);
+}
+
+// J3's axial force, where its answer is known: in the hanging body the knee carries the shank,
+// foot and toe in tension (a negative compressive force, -m g), and with gravity reversed (the
+// chain pressed onto its pin) the same weight in compression (+m g). The sign convention
+// (compression positive, DESIGN.md section 1) is what J3 minimises.
+TEST(Body, AxialJointForceIsCompressionPositive) {
+  const Hanging h = hanging_body();
+  const BodyModel& m = h.model;
+  const std::size_t knee = static_cast<std::size_t>(m.joint_index("knee"));
+  double below = 0;
+  for (const char* name : {"shank", "foot", "toe"})
+    below += m.segments[static_cast<std::size_t>(m.segment_index(name))].mass_kg;
+  const double g = m.gravity_mps2;
+  EXPECT_NEAR(axial_joint_force(m, h.q, hanging_reactions(h, g), knee), -below * g, 1e-9);
+  EXPECT_NEAR(axial_joint_force(m, h.q, hanging_reactions(h, -g), knee), below * g, 1e-9);
+}
+
+// J3's filter: the peak of a trailing average over W samples. A load held for at least W samples
+// reaches its full value; a pulse of W/4 samples reaches a quarter of it; nothing before the
+// first full window counts.
+TEST(Body, JointLoadFilterAveragesOverItsWindow) {
+  const auto peak_of = [](std::size_t pulse, std::size_t window) {
+    MovingPeak p(window);
+    for (std::size_t k = 0; k < 400; ++k) p.add(0.0);
+    for (std::size_t k = 0; k < pulse; ++k) p.add(1000.0);
+    for (std::size_t k = 0; k < 400; ++k) p.add(0.0);
+    return p.peak();
+  };
+  EXPECT_DOUBLE_EQ(peak_of(300, 300), 1000.0);
+  EXPECT_DOUBLE_EQ(peak_of(600, 300), 1000.0);
+  EXPECT_NEAR(peak_of(75, 300), 250.0, 1e-9);
+  MovingPeak early(10);
+  for (int k = 0; k < 9; ++k) early.add(5000.0);
+  EXPECT_EQ(early.peak(), 0.0);
 }
 
 TEST(Body, ZeroActivationFlightLandsInThePapersWindow) {
