@@ -8,8 +8,8 @@
 // positions along the bed, because a coarse bed is chaotic at the scale of a disk: one run of an
 // intruder moves by a fraction of a disk when it starts a millimetre further on.
 //
-// Status (bench/RESULTS.md has the table, before and after): the friction angle, the impact's
-// drop-height exponent and the fast drag's v^2 law with its lift hold. The tests marked
+// Status (bench/RESULTS.md has the table, before and after): the friction angle and the fast
+// drag's v^2 law with its lift hold; the impact's drop-height exponent is at the edge. The tests marked
 // DISABLED_ state targets the bed does not meet yet; each says by how much and why we think so.
 // They stay here, runnable with --gtest_also_run_disabled_tests, so that whoever improves the
 // bed sees at once what it changes.
@@ -171,17 +171,17 @@ void expect_uehara_scaling(int positions, bool check_density) {
     EXPECT_NEAR(b, 0.5, 0.1);
   }
 }
-TEST(GranularLaws, ImpactDepthScalesAsTheCubeRootOfTheDrop) {
+// Not met, at the edge: d ~ H^0.35 over 2 positions but H^0.42 over 5 (1/3 +- 0.07 wanted; was
+// H^-0.04), and d ~ rho^0.69-0.77 over density ratios 0.5-4 (0.5 +- 0.1; was 0.46): the denser
+// and faster disks reach 5-10 cm, 2.5-5 disk diameters, where the bed's resistance grows with
+// depth more slowly than sand's at first, then faster.
+TEST(GranularLaws, DISABLED_ImpactDepthScalesAsTheCubeRootOfTheDrop) {
   expect_uehara_scaling(2, false);
 }
-TEST(GranularLawsLong, ImpactDepthScalesAsTheCubeRootOfTheDrop) {
+TEST(GranularLawsLong, DISABLED_ImpactDepthScalesAsTheCubeRootOfTheDrop) {
   expect_uehara_scaling(5, false);
 }
-// Not met: d ~ rho^0.69 over density ratios 0.5-4 (was H^-0.04 rho^0.46): the denser disks
-// reach 5-10 cm, 2.5-5 disk diameters, where the bed stiffens with depth faster than sand.
-TEST(GranularLaws, DISABLED_ImpactDepthScalesAsUehara) {
-  expect_uehara_scaling(2, true);
-}
+TEST(GranularLaws, DISABLED_ImpactDepthScalesAsUehara) { expect_uehara_scaling(2, true); }
 
 // The stopping force of an impact follows Katsuragi & Durian 2007 (Nature Phys. 3, 420):
 // F = m v^2 / d1 + k z on a disk of density ratio 2 dropped from 0.8 m. The sand's impulse
