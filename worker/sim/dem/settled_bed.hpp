@@ -26,8 +26,9 @@ struct BedSpec {
   double settle_time_limit_s = 2.0;  // at most this much settling
   double settle_speed_mps = 0.005;   // settled when every disk is slower
   std::uint64_t seed = 1;
-  // Friction while pouring: a raked, compacted pit is denser than loose frictional disks settle
-  // to by themselves. The cut bed then settles again with the real friction.
+  // Friction while pouring: below the real friction it packs the bed denser than frictional
+  // disks settle to by themselves (a compacted bed); the pit's raked bed pours with the real
+  // friction (the presets). The cut bed then settles again with the real friction.
   double pour_friction = 0.1;
   // The pour settles with the stiffness scaled by this (a step 1/sqrt(scale) times longer), then
   // the bed settles briefly at the real stiffness: the same rest state at a fraction of the cost.
