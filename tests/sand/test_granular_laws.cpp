@@ -111,8 +111,8 @@ TEST(GranularLawsLong, PeakFrictionAngleIsSands) {
 //
 // Not met (measured 78.5 kPa at phi 30.2 deg; was 501 kPa at 40.1 deg): the bed lies between
 // local shear (39 kPa) and general shear (134 kPa), 41 % below the latter; it fails neither as
-// loose nor as dense sand, and is twice the pit's 42 kPa. The plate is 32 disks long and sinks
-// 1-5 disks: at this depth a bed of 2 cm disks resists as a layer of interlocked cobbles.
+// loose nor as dense sand, and is twice the pit's 42 kPa. Not the disk size: 71.5 kPa with disks
+// of 4-6 mm. A loose 2-D bed compacts by a few per cent only (0.78 to about 0.83).
 TEST(GranularLaws, DISABLED_BearingOfALyingTrunkPlateIsLooseSands) {
   const double B = 0.6 + 2 * 0.02;
   const std::vector<lab::BearingPoint> q = lab::bearing(default_sand(), 0.6, 0.1, 0.10);
@@ -242,8 +242,8 @@ TEST(GranularLaws, DISABLED_ImpactForceFollowsKatsuragiDurian) {
 // drag ~ gamma h^2 w). Depths of 10-20 cm: 5-10 disks.
 //
 // Not met: K = 7.5-10.9 against 3.0-6.0 at phi 30.2 deg, growing as h^1.38; speed-independent
-// within 15 % at two of three depths. A plate 5-10 disks deep meets a resistance that does not
-// vanish with depth, as interlocking of the top layers would give.
+// within 15 % at two of three depths: a resistance that does not vanish with depth is added to
+// the passive wedge's.
 TEST(GranularLaws, DISABLED_SlowDragIsPassiveEarthPressure) {
   const double w = 0.3, gamma = unit_weight_N_m3(), phi = measured_phi_deg() * kDeg;
   std::vector<double> h, F;
@@ -323,7 +323,8 @@ void expect_sled(int positions) {
 }
 // Not met: it sinks 1.2 cm (at least 2 cm wanted) and rebounds at 0.68 m/s, though it stops
 // after 1.45 m (0.4-1.5 m wanted). The flat trunk meets 10-15 disks at once and the bed's
-// elastic response, not its yield, takes the impact (peak 45 kN over 8 ms).
+// elastic response, not its yield, takes the impact (peak 45 kN over 8 ms): a loose 2-D bed
+// compacts by a few per cent only. Disks of 4-6 mm did no better (0.8 cm, rebound 1.06 m/s).
 TEST(GranularLaws, DISABLED_TrunkSledSinksAndStops) {
   expect_sled(1);
 }
