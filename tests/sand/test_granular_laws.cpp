@@ -9,9 +9,9 @@
 // intruder moves by a fraction of a disk when it starts a millimetre further on.
 //
 // Status (bench/RESULTS.md has the table, before and after): the friction angle and the fast
-// drag's v^2 law with its lift hold; the impact's drop-height exponent is at the edge. The tests marked
-// DISABLED_ state targets the bed does not meet yet; each says by how much and why we think so.
-// They stay here, runnable with --gtest_also_run_disabled_tests, so that whoever improves the
+// drag's v^2 law with its lift hold; the impact's drop-height exponent is at the edge. The tests
+// marked DISABLED_ state targets the bed does not meet yet; each says by how much and why we think
+// so. They stay here, runnable with --gtest_also_run_disabled_tests, so that whoever improves the
 // bed sees at once what it changes.
 #include <gtest/gtest.h>
 
@@ -111,8 +111,8 @@ TEST(GranularLawsLong, PeakFrictionAngleIsSands) {
 //
 // Not met (measured 78.5 kPa at phi 30.2 deg; was 501 kPa at 40.1 deg): the bed lies between
 // local shear (39 kPa) and general shear (134 kPa), 41 % below the latter; it fails neither as
-// loose nor as dense sand, and is twice the pit's 42 kPa. Not the disk size: 71.5 kPa with disks
-// of 4-6 mm. A loose 2-D bed compacts by a few per cent only (0.78 to about 0.83).
+// loose nor as dense sand, and is twice the pit's 42 kPa. Not the disk size (71.5 kPa with disks
+// of 4-6 mm) nor the packing alone (70-80 kPa poured looser, at 0.75).
 TEST(GranularLaws, DISABLED_BearingOfALyingTrunkPlateIsLooseSands) {
   const double B = 0.6 + 2 * 0.02;
   const std::vector<lab::BearingPoint> q = lab::bearing(default_sand(), 0.6, 0.1, 0.10);
@@ -181,7 +181,9 @@ TEST(GranularLaws, DISABLED_ImpactDepthScalesAsTheCubeRootOfTheDrop) {
 TEST(GranularLawsLong, DISABLED_ImpactDepthScalesAsTheCubeRootOfTheDrop) {
   expect_uehara_scaling(5, false);
 }
-TEST(GranularLaws, DISABLED_ImpactDepthScalesAsUehara) { expect_uehara_scaling(2, true); }
+TEST(GranularLaws, DISABLED_ImpactDepthScalesAsUehara) {
+  expect_uehara_scaling(2, true);
+}
 
 // The stopping force of an impact follows Katsuragi & Durian 2007 (Nature Phys. 3, 420):
 // F = m v^2 / d1 + k z on a disk of density ratio 2 dropped from 0.8 m. The sand's impulse
@@ -323,8 +325,8 @@ void expect_sled(int positions) {
 }
 // Not met: it sinks 1.2 cm (at least 2 cm wanted) and rebounds at 0.68 m/s, though it stops
 // after 1.45 m (0.4-1.5 m wanted). The flat trunk meets 10-15 disks at once and the bed's
-// elastic response, not its yield, takes the impact (peak 45 kN over 8 ms): a loose 2-D bed
-// compacts by a few per cent only. Disks of 4-6 mm did no better (0.8 cm, rebound 1.06 m/s).
+// elastic response, not its yield, takes the impact (peak 45 kN over 8 ms). Disks of 4-6 mm did
+// no better (0.8 cm, rebound 1.06 m/s), nor a looser pour (packing 0.75: 1.2-1.9 cm).
 TEST(GranularLaws, DISABLED_TrunkSledSinksAndStops) {
   expect_sled(1);
 }
