@@ -12,7 +12,7 @@ option(LONGJUMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(LONGJUMP_BUILD_TESTS "Build the tests" ON)
 option(LONGJUMP_BUILD_BENCH "Build the benchmarks" ON)
 
-# Determinism (DESIGN.md §7): no fast-math, no FMA contraction that depends on the target.
+# Determinism (docs/design.md §7): no fast-math, no FMA contraction that depends on the target.
 add_compile_options(-fno-fast-math -ffp-contract=off)
 
 set(LONGJUMP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion

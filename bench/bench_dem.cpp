@@ -1,4 +1,4 @@
-// The DEM kernel on a settled bed of about 2000 disks (DESIGN.md §9 asks for at least 3e7
+// The DEM kernel on a settled bed of about 2000 disks (docs/design.md §9 asks for at least 3e7
 // particle-steps per second per core on such a bed): one step of the resting bed, contact search
 // included.
 #include <benchmark/benchmark.h>

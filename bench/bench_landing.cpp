@@ -1,4 +1,4 @@
-// One paper-case1 evaluation on one core (DESIGN.md §9 asks for 2 s or less), with its wall-time
+// One paper-case1 evaluation on one core (docs/design.md §9 asks for 2 s or less), with its wall-time
 // breakdown: body, contact detection, contact forces (disk-disk, walls and the body's capsules),
 // integration of the sand. Also the one-off cost of settling the bed, which a worker pays once
 // per config.

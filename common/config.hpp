@@ -1,4 +1,4 @@
-// Loading, layering, validating and hashing RunConfig (DESIGN.md §3).
+// Loading, layering, validating and hashing RunConfig (docs/design.md §3).
 //
 // A run's config is built in layers: a preset, then a config file, then command-line flags; each
 // later layer overrides the fields it sets (a repeated field it sets replaces the earlier list).

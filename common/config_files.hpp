@@ -1,5 +1,5 @@
 // Resolving a run's config from its sources, the one place that reads config files: a preset,
-// then a file, then flag values (DESIGN.md §3), then validation. Shared by longjump-master and
+// then a file, then flag values (docs/design.md §3), then validation. Shared by longjump-master and
 // `longjump-worker simulate` so both accept exactly the same inputs.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Framing of the wire protocol: one protobuf Envelope per ZeroMQ frame (DESIGN.md §5), plus the
+// Framing of the wire protocol: one protobuf Envelope per ZeroMQ frame (docs/design.md §5), plus the
 // socket helpers both sides use.
 //
 // decode_envelope takes bytes and never throws: anything malformed, oversized, of another

@@ -1,7 +1,7 @@
 // The genome codec: bit strings, their packed wire form, and their decoding into control values.
 //
 // A genome is `genes * bits_per_gene` bits, gene-major, most significant bit first. Gene i's
-// value is integer / (2^bits - 1), in [0, 1] (DESIGN.md §1). On the wire the bits are packed
+// value is integer / (2^bits - 1), in [0, 1] (docs/design.md §1). On the wire the bits are packed
 // eight to a byte, most significant first, the unused low bits of the last byte zero.
 //
 // Must never: know about problems, sockets or files.

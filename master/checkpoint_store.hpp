@@ -1,6 +1,6 @@
 // Checkpoints on disk: one file per completed generation in DIR/checkpoints/, written atomically
 // (temporary file, fsync, rename, fsync of the directory) with a BLAKE2b-256 checksum, the newest
-// `keep` kept (DESIGN.md §8).
+// `keep` kept (docs/design.md §8).
 //
 // File format: "LJCKPT1\n" (8 bytes), payload length (8 bytes, little-endian), BLAKE2b-256 of the
 // payload (32 bytes), payload (a serialised longjump.v1.Checkpoint).

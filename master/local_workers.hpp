@@ -1,4 +1,4 @@
-// Embedded mode (DESIGN.md §2): the master spawns `count` longjump-worker processes on this
+// Embedded mode (docs/design.md §2): the master spawns `count` longjump-worker processes on this
 // machine, connected to its own endpoint over loopback TCP, and restarts any that die. The same
 // protocol and code path as a cluster; no threads-instead-of-processes shortcut.
 //

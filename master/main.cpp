@@ -1,4 +1,4 @@
-// longjump-master: runs an optimisation (DESIGN.md §2).
+// longjump-master: runs an optimisation (docs/design.md §2).
 //   longjump-master [--config FILE] [--preset NAME] [--problem P] [--population N] ... [--out DIR]
 //                   [--resume] [--local-workers N] [--bind ENDPOINT]
 // Flags override the config file, which overrides the preset. Every flag that sets a config field

@@ -1,5 +1,5 @@
 // The master's side of the wire protocol: a ROUTER socket (with ZMQ_ROUTER_MANDATORY), the worker
-// registry and task leases of Scheduler, config serving by hash, and heartbeats (DESIGN.md §5).
+// registry and task leases of Scheduler, config serving by hash, and heartbeats (docs/design.md §5).
 //
 // The run driver hands it a batch of genomes and gets back one Result per genome, in batch order,
 // however many workers came, went or crashed meanwhile. Malformed, oversized, unknown or

@@ -1,4 +1,4 @@
-// The run's result files (DESIGN.md §4): archive.csv, history.csv and failures.csv, written
+// The run's result files (docs/design.md §4): archive.csv, history.csv and failures.csv, written
 // atomically so a reader (or `report`) never sees half a file. Their bytes are a pure function of
 // the run's results: no timestamps, no host names; numbers in shortest round-trip form. The one
 // exception is failures.csv's worker column (and its attempt, which is 0 unless a worker was

@@ -1,6 +1,6 @@
 // The run driver: owns one optimisation run from its effective config to its outputs. It asks
 // SPEA2 for genomes, has MasterService evaluate them, feeds the objectives back, and after every
-// generation writes a checkpoint, archive.csv, history.csv and failures.csv (DESIGN.md §4, §7,
+// generation writes a checkpoint, archive.csv, history.csv and failures.csv (docs/design.md §4, §7,
 // §8). It logs each FAILED evaluation at warn when its generation completes, in task order (the
 // first few of a reason class in full, then counts: FailureTally), and ends with a summary of the
 // failures by class.

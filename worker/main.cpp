@@ -1,4 +1,4 @@
-// longjump-worker: a stateless evaluation process (DESIGN.md §2).
+// longjump-worker: a stateless evaluation process (docs/design.md §2).
 //   longjump-worker --connect ENDPOINT [--slots N]
 //   longjump-worker simulate [--config F] [--preset P] (--genome HEX | --zero | --constant A) --out
 //   D

@@ -1,5 +1,5 @@
 // `longjump-worker simulate`: one evaluation with full traces, written as OpenSim .sto files and
-// objectives.json (DESIGN.md §4), for looking at a motion rather than optimising it.
+// objectives.json (docs/design.md §4), for looking at a motion rather than optimising it.
 //
 // Must never: change what an evaluation computes (it runs the same simulation as a Task).
 #pragma once

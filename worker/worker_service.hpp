@@ -1,6 +1,6 @@
 // The worker process's service loop: connect a DEALER to the master, say Hello, evaluate the
 // Tasks it is sent on `slots` threads, send back Results, and keep heartbeats going both ways
-// (DESIGN.md §5).
+// (docs/design.md §5).
 //
 // The worker is stateless but for a cache of evaluators keyed by config hash, filled by asking
 // the master (ConfigRequest) the first time a hash is seen. When the master falls silent for

@@ -1,4 +1,4 @@
-// DESIGN.md §8: bad flags, bad config values, a run directory in use and corrupt checkpoints are
+// docs/design.md §8: bad flags, bad config values, a run directory in use and corrupt checkpoints are
 // refused with one clear message naming what is wrong, and nothing already written is lost.
 #include <arpa/inet.h>
 #include <netinet/in.h>

@@ -1,4 +1,4 @@
-// DESIGN.md §7: same config and seed give byte-identical archive.csv (and history.csv but for
+// docs/design.md §7: same config and seed give byte-identical archive.csv (and history.csv but for
 // elapsed_s) whatever the number of workers; another seed gives another archive.
 #include <algorithm>
 

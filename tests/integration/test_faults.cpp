@@ -1,4 +1,4 @@
-// DESIGN.md §2, §5, §7: workers come and go (killed local workers are replaced, remote workers
+// docs/design.md §2, §5, §7: workers come and go (killed local workers are replaced, remote workers
 // join late), garbage on the master's socket is counted and dropped, and a worker fed garbage by
 // a (fake) master drops it too; none of it changes the results.
 #include <arpa/inet.h>

@@ -1,4 +1,4 @@
-// DESIGN.md §7, §8: a master killed (SIGKILL) or interrupted (SIGINT) mid-run and resumed with
+// docs/design.md §7, §8: a master killed (SIGKILL) or interrupted (SIGINT) mid-run and resumed with
 // --resume ends with the same outputs as an uninterrupted run; its local workers do not outlive it.
 #include <signal.h>
 #include <unistd.h>

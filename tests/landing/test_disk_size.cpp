@@ -1,4 +1,4 @@
-// Disk-size convergence of J1 (issue 4; PARAMETERS.md "Particles are coarse-grained"): the
+// Disk-size convergence of J1 (issue 4; docs/model.md "Particles are coarse-grained"): the
 // zero-activation jump landed in pits of disks of three sizes. The disks stand for 0.3 mm
 // grains, so their size is a numerical choice, and J1 must not depend on it: the default size's
 // J1 is within 2 cm of the finest's. Each size is landed on pits shifted by fractions of a disk

@@ -259,7 +259,7 @@ TEST(Body, HangingBodyCarriesExactlyItsWeight) {
 // J3's axial force, where its answer is known: in the hanging body the knee carries the shank,
 // foot and toe in tension (a negative compressive force, -m g), and with gravity reversed (the
 // chain pressed onto its pin) the same weight in compression (+m g). The sign convention
-// (compression positive, DESIGN.md section 1) is what J3 minimises.
+// (compression positive, docs/design.md section 1) is what J3 minimises.
 TEST(Body, AxialJointForceIsCompressionPositive) {
   const Hanging h = hanging_body();
   const BodyModel& m = h.model;
@@ -324,7 +324,7 @@ TEST(Body, ActivationDynamicsDelaysTheRise) {
   EXPECT_NEAR(out.effort, 19.0 * integral / t, 1e-9);
 }
 
-// J2 is the effort over the controls' span (DESIGN.md: t_f = 1.2 s, the paper's evaluation
+// J2 is the effort over the controls' span (docs/design.md: t_f = 1.2 s, the paper's evaluation
 // time), however long the simulation runs on holding the last control value: a genome whose
 // last knot is 1 and the others 0 gives the same J2 simulated for 1.2 s or 2 s, though the
 // muscles are fully active from 1.2 s to 2 s in the longer one.

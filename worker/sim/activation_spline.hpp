@@ -1,4 +1,4 @@
-// Muscle activation from the genome's control points (DESIGN.md §1): a natural cubic spline
+// Muscle activation from the genome's control points (docs/design.md §1): a natural cubic spline
 // through the control values placed at t = 0, dt, 2 dt, ..., clamped to [0, 1] because a cubic
 // overshoots between points. Before the first and after the last knot the end value holds.
 //

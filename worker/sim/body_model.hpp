@@ -2,7 +2,7 @@
 // take-off state, built once from a RunConfig and shared read-only by every evaluation.
 //
 // Coordinates are maximal: each segment i has q = (x, y, phi), its centre of mass and its angle,
-// phi = 0 in the rest posture (upright standing, PARAMETERS.md). The segment's axis points along
+// phi = 0 in the rest posture (upright standing, docs/model.md). The segment's axis points along
 // rest_direction + phi. Joints are revolute constraints between a point of the parent and a point
 // of the child; the joint angle is phi_child - phi_parent.
 //

@@ -1,5 +1,5 @@
 // One capsule pushing on the sand during one force evaluation: the body-sand contact law
-// (PARAMETERS.md "Body contact"), shared by the landing's body segments and by tests that drag a
+// (docs/model.md "Body contact"), shared by the landing's body segments and by tests that drag a
 // capsule through the pit.
 //
 // Normal: a spring-dashpot on the capsule-disk overlap (damping ratio from body_restitution,

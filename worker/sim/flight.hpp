@@ -1,5 +1,5 @@
 // One evaluation of the body from take-off: fourth-order Runge-Kutta on the constrained
-// multibody system driven by the muscles (paper Fig. 2), with the objectives of DESIGN.md §1
+// multibody system driven by the muscles (paper Fig. 2), with the objectives of docs/design.md §1
 // computed on the way. The sand is not here: this is the flight, and a body point "lands" where
 // it first crosses the sand surface y = 0.
 //

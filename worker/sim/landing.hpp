@@ -6,7 +6,7 @@
 // velocities at the step's start and push on the disks; the disks' reaction, averaged over the
 // sand steps and scaled by body width / slab depth, acts on the body during its step.
 //
-// Objectives (DESIGN.md §1): J1 the smallest x of any body-sand contact (the break in the sand
+// Objectives (docs/design.md §1): J1 the smallest x of any body-sand contact (the break in the sand
 // nearest the take-off line), J2 the effort over the controls' span, J3 the largest axial joint
 // force at hip, knee or ankle after the first sand contact. The landing may run on past the last
 // control knot (holding its value) and ends once the body rests (StepMonitor::at_rest).

@@ -1,4 +1,4 @@
-// Contact between a body segment and a sand disk (PARAMETERS.md "Body contact"): the segment is
+// Contact between a body segment and a sand disk (docs/model.md "Body contact"): the segment is
 // a capsule, the set of points within `capsule_radius` of the segment line from a to b, and the
 // disk touches it at the closest point of that line, as in Box2D's capsule-circle manifold.
 //

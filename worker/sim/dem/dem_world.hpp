@@ -1,4 +1,4 @@
-// A 2-D discrete element method of disks (PARAMETERS.md "Sand pit"), the sand half of the
+// A 2-D discrete element method of disks (docs/model.md "Sand pit"), the sand half of the
 // simulation. Particles are stored as a structure of arrays (the kernel reads a few contiguous
 // arrays). Contact candidates (a Verlet list: pairs closer than their radii plus a skin) are found
 // with a uniform cell grid and kept until some disk has moved half a skin; they are visited in a
