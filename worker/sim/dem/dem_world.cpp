@@ -21,6 +21,11 @@ void check(bool ok, const std::string& field, double value, const std::string& a
 // to stop a held disk ringing (Ai et al. 2011 use 0.3).
 constexpr double kRollingDampingRatio = 0.3;
 
+// The rolling radius r* = r_i r_j / (r_i + r_j) of a pair; against a wall (r_j = 0), r_i.
+inline double rolling_radius(double r_i, double r_j) {
+  return r_j == 0 ? r_i : r_i * r_j / (r_i + r_j);
+}
+
 // One side of a contact: radius and spin. A wall's radius is 0 (it neither spins nor rolls).
 struct Body {
   double radius = 0, omega = 0;
@@ -37,7 +42,7 @@ struct Body {
 // square root. Returns the torque on i (j feels its opposite).
 inline double rolling_torque(const ContactParams& p, double f_n, const Body& i, const Body& j,
                              double sqrt_m_k_t, double dt, double& theta) {
-  const double r = j.radius == 0 ? i.radius : i.radius * j.radius / (i.radius + j.radius);
+  const double r = rolling_radius(i.radius, j.radius);
   const double spin = i.omega - j.omega;
   theta += spin * dt;
   const double k_r = p.k_t_over_k_n * p.k_n_N_per_m * r * r;
@@ -429,8 +434,7 @@ double DemWorld::elastic_energy_J() const {
     }
     if (overlap > 0) e += 0.5 * params_.k_n_N_per_m * overlap * overlap;
     e += 0.5 * k_t * c.tangential_spring_m * c.tangential_spring_m;
-    const double r_i = p_.radius[c.i];
-    const double r = c.j < n ? r_i * p_.radius[c.j] / (r_i + p_.radius[c.j]) : r_i;
+    const double r = rolling_radius(p_.radius[c.i], c.j < n ? p_.radius[c.j] : 0.0);
     e += 0.5 * k_t * r * r * c.rolling_rad * c.rolling_rad;
   }
   return e;
