@@ -124,6 +124,8 @@ void fill_longjump_defaults(RunConfig& c) {
          "a full musculoskeletal model, as in the paper-case1 preset");
   }
   if (!body->has_gravity_mps2()) body->set_gravity_mps2(9.81);
+  if (!body->has_joint_limit_damping_ratio()) body->set_joint_limit_damping_ratio(1.0);
+  check_range("body.joint_limit_damping_ratio", body->joint_limit_damping_ratio(), 0.0, 10.0);
   if (body->takeoff_velocity_mps_size() == 0) {
     body->add_takeoff_velocity_mps(8.53);
     body->add_takeoff_velocity_mps(3.52);

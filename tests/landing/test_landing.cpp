@@ -53,11 +53,24 @@ const PitSetup& full_short() {
   return s;
 }
 
-TEST(Landing, ZeroActivationJumpLandsLikeThePapersFigure3) {
-  const PitSetup& s = floating();
+// The limp body's landing (every activation zero), simulated once for the tests below.
+struct ZeroLanding {
+  LandingOutcome out;
   LandingTrace trace;
-  const LandingOutcome out =
-      simulate_landing(s.body, s.sand, constant_controls(s.body, 0.0), &trace);
+};
+const ZeroLanding& zero_landing() {
+  static const ZeroLanding z = [] {
+    const PitSetup& s = floating();
+    ZeroLanding r;
+    r.out = simulate_landing(s.body, s.sand, constant_controls(s.body, 0.0), &r.trace);
+    return r;
+  }();
+  return z;
+}
+
+TEST(Landing, ZeroActivationJumpLandsLikeThePapersFigure3) {
+  const LandingOutcome& out = zero_landing().out;
+  const LandingTrace& trace = zero_landing().trace;
   ASSERT_TRUE(out.ok) << out.error;
   EXPECT_GT(out.first_contact_time_s, 0.70);
   EXPECT_LT(out.first_contact_time_s, 0.85);
@@ -81,6 +94,28 @@ TEST(Landing, ZeroActivationJumpLandsLikeThePapersFigure3) {
     carried = std::max(carried, fast);
   }
   EXPECT_GT(carried, 10u);
+}
+
+// No bounce back into the air (issue 8): once the limp body lies in the sand (its centre of mass
+// below 0.3 m), the centre of mass never rises more than 12 cm (the trunk capsule's radius) above
+// its lowest point since: rising more, the trunk has left the sand. With undamped joint limits
+// (BodyConfig.joint_limit_damping_ratio 0, eq. 5 alone) the limits return the energy they store
+// as the body folds onto the sand, and it rose 0.18 m; critically damped, 0.11 m (limits ten
+// times stiffer: 0.04 m undamped, 0.02 m damped).
+TEST(Landing, LimpBodyDoesNotBounceBackIntoTheAir) {
+  const ZeroLanding& z = zero_landing();
+  ASSERT_TRUE(z.out.ok) << z.out.error;
+  const FlightTrace& t = z.trace.body;
+  double low_y = 1e9, rise = 0;
+  for (std::size_t k = 0; k < t.time_s.size(); ++k) {
+    if (t.com_m[k].y > 0.3 && low_y > 1e8) continue;
+    low_y = std::min(low_y, t.com_m[k].y);
+    rise = std::max(rise, t.com_m[k].y - low_y);
+  }
+  ASSERT_LT(low_y, 0.3) << "the body never came down to the sand";
+  std::printf("limp body: lowest centre of mass %.3f m, largest rise after it %.3f m\n", low_y,
+              rise);
+  EXPECT_LT(rise, 0.12);
 }
 
 // A braced landing: the classic landing position held throughout (hips flexed 90 deg, knees bent

@@ -90,6 +90,24 @@ TEST(Body, PresetModelIsComplete) {
   EXPECT_DOUBLE_EQ(m.muscles[static_cast<std::size_t>(10)].params.f_max_N, 144.8 * 61.0);
 }
 
+// The limits' damper: c = 2 zeta sqrt(k I), with I the joint's two sides turning about it. The
+// toe (0.3 kg, 0.0002 kg m^2, its centre 35 mm from the joint) against the rest of the body
+// (74.7 kg, metres away): I = 0.0002 + 0.3 * 0.035^2 to well within 1 %.
+TEST(Body, LimitDampingIsCriticalForTheJointsInertia) {
+  const BodyModel m = build_body_model(paper_config());
+  const std::size_t toe = static_cast<std::size_t>(m.joint_index("toe"));
+  const double toe_about_joint = 0.0002 + 0.3 * 0.035 * 0.035;
+  EXPECT_NEAR(joint_effective_inertia_kg_m2(m, toe), toe_about_joint, 0.005 * toe_about_joint);
+  const Joint& j = m.joints[toe];
+  EXPECT_NEAR(j.limit_damping_Nms_per_rad,
+              2.0 * std::sqrt(j.stiffness_Nm_per_rad * joint_effective_inertia_kg_m2(m, toe)),
+              1e-12);
+  // Ratio 0 is the paper's eq. 5 alone.
+  const BodyModel undamped = build_body_model(
+      paper_config([](RunConfig& c) { c.mutable_body()->set_joint_limit_damping_ratio(0); }));
+  for (const Joint& joint : undamped.joints) EXPECT_EQ(joint.limit_damping_Nms_per_rad, 0.0);
+}
+
 TEST(Body, TakeoffPutsTheToeTipAtTheOriginWithJointsTogether) {
   const BodyModel m = build_body_model(paper_config());
   const BodyState s = takeoff_state(m);

@@ -328,36 +328,83 @@ constexpr double kMin = -0.5, kMax = 1.2, kK = 500.0, kC = 2.0;
 TEST(PassiveJointTorque, IsPureDampingInsideTheRange) {
   for (double th = kMin; th <= kMax; th += 0.05)
     for (const double th_dot : {-3.0, 0.0, 1.5}) {
-      EXPECT_DOUBLE_EQ(passive_joint_torque(th, th_dot, kMin, kMax, kK, kC), -kC * th_dot);
+      EXPECT_DOUBLE_EQ(passive_joint_torque(th, th_dot, kMin, kMax, kK, kC, 0.0), -kC * th_dot);
       // Stiffness has no effect inside.
-      EXPECT_DOUBLE_EQ(passive_joint_torque(th, th_dot, kMin, kMax, 1e6, kC),
-                       passive_joint_torque(th, th_dot, kMin, kMax, 0.0, kC));
+      EXPECT_DOUBLE_EQ(passive_joint_torque(th, th_dot, kMin, kMax, 1e6, kC, 0.0),
+                       passive_joint_torque(th, th_dot, kMin, kMax, 0.0, kC, 0.0));
     }
 }
 
 TEST(PassiveJointTorque, RestoresBeyondTheUpperLimit) {
   const double over = 0.1;
-  const double tau = passive_joint_torque(kMax + over, 0.0, kMin, kMax, kK, kC);
+  const double tau = passive_joint_torque(kMax + over, 0.0, kMin, kMax, kK, kC, 0.0);
   EXPECT_LT(tau, 0.0);
   EXPECT_NEAR(tau, kK * (kMax - (kMax + over)), 1e-10);
-  EXPECT_NEAR(passive_joint_torque(kMax + over, 1.0, kMin, kMax, kK, kC), -kK * over - kC, 1e-10);
+  EXPECT_NEAR(passive_joint_torque(kMax + over, 1.0, kMin, kMax, kK, kC, 0.0), -kK * over - kC,
+              1e-10);
 }
 
 TEST(PassiveJointTorque, RestoresBeyondTheLowerLimit) {
   const double under = 0.1;
-  const double tau = passive_joint_torque(kMin - under, 0.0, kMin, kMax, kK, kC);
+  const double tau = passive_joint_torque(kMin - under, 0.0, kMin, kMax, kK, kC, 0.0);
   EXPECT_GT(tau, 0.0);
   EXPECT_NEAR(tau, kK * (kMin - (kMin - under)), 1e-10);
-  EXPECT_NEAR(passive_joint_torque(kMin - under, -1.0, kMin, kMax, kK, kC), kK * under + kC, 1e-10);
+  EXPECT_NEAR(passive_joint_torque(kMin - under, -1.0, kMin, kMax, kK, kC, 0.0), kK * under + kC,
+              1e-10);
 }
 
 TEST(PassiveJointTorque, IsContinuousAtBothLimits) {
   const double eps = 1e-9;
   for (const double limit : {kMin, kMax}) {
-    const double in = passive_joint_torque(limit, 0.7, kMin, kMax, kK, kC);
-    EXPECT_NEAR(passive_joint_torque(limit - eps, 0.7, kMin, kMax, kK, kC), in, 2 * kK * eps);
-    EXPECT_NEAR(passive_joint_torque(limit + eps, 0.7, kMin, kMax, kK, kC), in, 2 * kK * eps);
+    const double in = passive_joint_torque(limit, 0.7, kMin, kMax, kK, kC, 0.0);
+    EXPECT_NEAR(passive_joint_torque(limit - eps, 0.7, kMin, kMax, kK, kC, 0.0), in, 2 * kK * eps);
+    EXPECT_NEAR(passive_joint_torque(limit + eps, 0.7, kMin, kMax, kK, kC, 0.0), in, 2 * kK * eps);
   }
+}
+
+// The limit's damper (BodyConfig.joint_limit_damping_ratio) only pushes back toward the range:
+// a joint leaving its limit faster than the spring pushes feels the everywhere-damping alone.
+TEST(PassiveJointTorque, LimitDamperNeverPullsTheJointOut) {
+  const double c_limit = 40.0, over = 0.01;
+  EXPECT_NEAR(passive_joint_torque(kMax + over, -5.0, kMin, kMax, kK, kC, c_limit), kC * 5.0,
+              1e-12);
+  EXPECT_NEAR(passive_joint_torque(kMin - over, 5.0, kMin, kMax, kK, kC, c_limit), -kC * 5.0,
+              1e-12);
+  // Going further out, it adds to the spring.
+  EXPECT_NEAR(passive_joint_torque(kMax + over, 2.0, kMin, kMax, kK, kC, c_limit),
+              -kK * over - c_limit * 2.0 - kC * 2.0, 1e-12);
+}
+
+// A rotor of inertia I meets its upper limit at speed w0 (closed form of a linear oscillator,
+// x = theta - limit): undamped, it leaves at w0 (the spring returns all it stored); critically
+// damped (c = 2 sqrt(k I), omega = sqrt(k / I)), x = w0 t e^(-omega t), the pair's torque
+// k x + c x' = I w0 omega e^(-omega t) (2 - omega t) reaches zero at omega t = 2 and the rotor
+// leaves at x' = -w0 e^-2, after going at most w0 / (omega e) past the limit.
+struct LimitExit {
+  double exit_speed = 0, deepest = 0;
+};
+LimitExit meet_limit(double inertia, double k, double c_limit, double w0) {
+  const double dt = 1e-6;
+  double theta = kMax, w = w0, deepest = 0;
+  for (int i = 0; i < 10'000'000 && theta >= kMax; ++i) {
+    // Semi-implicit Euler at a step 1000 times shorter than the oscillation.
+    w += dt * passive_joint_torque(theta, w, kMin, kMax, k, 0.0, c_limit) / inertia;
+    theta += dt * w;
+    deepest = std::max(deepest, theta - kMax);
+  }
+  return {-w, deepest};
+}
+
+TEST(PassiveJointTorque, UndampedLimitReturnsTheSpeedItMet) {
+  const LimitExit e = meet_limit(0.5, 1000.0, 0.0, 3.0);
+  EXPECT_NEAR(e.exit_speed / 3.0, 1.0, 1e-3);
+}
+
+TEST(PassiveJointTorque, CriticallyDampedLimitReturnsEToTheMinusTwo) {
+  const double inertia = 0.5, k = 1000.0, w0 = 3.0, omega = std::sqrt(k / inertia);
+  const LimitExit e = meet_limit(inertia, k, 2.0 * std::sqrt(k * inertia), w0);
+  EXPECT_NEAR(e.exit_speed / w0, std::exp(-2.0), 2e-3);
+  EXPECT_NEAR(e.deepest, w0 / (omega * std::exp(1.0)), 1e-4);
 }
 
 // ---------------------------------------------------------------- activation dynamics

@@ -114,6 +114,14 @@ BodyModel build_body_model(const RunConfig& effective) {
     m.joints.push_back(joint);
   }
 
+  // The limits' damper (BodyConfig.joint_limit_damping_ratio): c = 2 zeta sqrt(k I).
+  for (std::size_t j = 0; j < m.joints.size(); ++j) {
+    Joint& joint = m.joints[j];
+    joint.limit_damping_Nms_per_rad =
+        2.0 * body.joint_limit_damping_ratio() *
+        std::sqrt(joint.stiffness_Nm_per_rad * joint_effective_inertia_kg_m2(m, j));
+  }
+
   const auto& mm = effective.body().muscle_model();
   m.curves.fl_width = mm.fl_width();
   m.curves.fv_hill_a = mm.fv_hill_a();
@@ -203,13 +211,18 @@ BodyModel build_body_model(const RunConfig& effective) {
   return m;
 }
 
-std::vector<double> takeoff_positions(const BodyModel& model) {
+namespace {
+
+// Coordinates with the root at `root_angle_rad` and each joint at its take-off angle (or at 0, the
+// rest posture), the root's centre of mass at the origin.
+std::vector<double> posture_positions(const BodyModel& model, double root_angle_rad,
+                                      bool takeoff_angles) {
   std::vector<double> q(model.dof(), 0.0);
-  q[2] = model.takeoff_root_angle_rad;
+  q[2] = root_angle_rad;
   for (const Joint& j : model.joints) {
     double* qp = &q[3 * j.parent];
     double* qc = &q[3 * j.child];
-    qc[2] = qp[2] + j.takeoff_rad;
+    qc[2] = qp[2] + (takeoff_angles ? j.takeoff_rad : 0.0);
     // Place the child so that its joint point meets the parent's.
     const Vec2 at = world_point(model.segments[j.parent], qp, j.parent_point_m);
     qc[0] = 0;
@@ -218,6 +231,34 @@ std::vector<double> takeoff_positions(const BodyModel& model) {
     qc[0] = at.x - offset.x;
     qc[1] = at.y - offset.y;
   }
+  return q;
+}
+
+}  // namespace
+
+double joint_effective_inertia_kg_m2(const BodyModel& model, std::size_t j) {
+  const std::vector<double> q = posture_positions(model, 0.0, false);
+  const Joint& joint = model.joints.at(j);
+  const Vec2 pivot =
+      world_point(model.segments[joint.child], &q[3 * joint.child], joint.child_point_m);
+  std::vector<int> parent_of(model.segments.size(), kWorld);
+  for (const Joint& other : model.joints) parent_of[other.child] = other.parent;
+  double distal = 0, proximal = 0;
+  for (std::size_t s = 0; s < model.segments.size(); ++s) {
+    bool beyond = false;
+    for (int at = static_cast<int>(s); at != kWorld && !beyond; at = parent_of[at])
+      beyond = at == joint.child;
+    const Segment& seg = model.segments[s];
+    const double dx = q[3 * s] - pivot.x, dy = q[3 * s + 1] - pivot.y;
+    (beyond ? distal : proximal) += seg.inertia_kg_m2 + seg.mass_kg * (dx * dx + dy * dy);
+  }
+  // A joint to the fixed world (a test rig) has an immovable proximal side.
+  if (joint.parent == kWorld) return distal;
+  return distal * proximal / (distal + proximal);
+}
+
+std::vector<double> takeoff_positions(const BodyModel& model) {
+  std::vector<double> q = posture_positions(model, model.takeoff_root_angle_rad, true);
   const Vec2 anchor = world_point(model.segments[model.anchor_segment],
                                   &q[3 * model.anchor_segment], model.anchor_point_m);
   for (std::size_t i = 0; i < model.segments.size(); ++i) {

@@ -48,7 +48,8 @@ struct Joint {
   double min_rad = 0;
   double max_rad = 0;
   double stiffness_Nm_per_rad = 0;
-  double damping_Nms_per_rad = 0;
+  double damping_Nms_per_rad = 0;        // everywhere (eq. 5)
+  double limit_damping_Nms_per_rad = 0;  // beyond a limit only, with the spring
   double takeoff_rad = 0;
   int axial_segment = 0;  // segment whose long axis defines the axial joint force (J3)
 };
@@ -107,5 +108,11 @@ Vec2 world_point(const Segment& segment, const double* q_segment, const Vec2& lo
 /// The take-off posture: coordinates q (3 per segment) with every joint at its take-off angle, the
 /// root at its take-off angle, and the anchor point at the origin.
 std::vector<double> takeoff_positions(const BodyModel& model);
+
+/// The effective inertia (kg m^2) of joint j's relative rotation in the rest posture: the segments
+/// on either side of it taken as two rigid bodies turning about the joint, I_d I_p / (I_d + I_p),
+/// each side's inertia about the joint point. An estimate for choosing the limit's damping, not a
+/// dynamic quantity: the real one depends on the posture and on the other joints.
+double joint_effective_inertia_kg_m2(const BodyModel& model, std::size_t j);
 
 }  // namespace longjump::sim

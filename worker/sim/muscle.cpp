@@ -94,14 +94,19 @@ double musculotendon_velocity(std::span<const double> moment_arms_m,
 }
 
 double passive_joint_torque(double theta_rad, double theta_dot_rad_per_s, double min_rad,
-                            double max_rad, double stiffness_Nm_per_rad,
-                            double damping_Nms_per_rad) {
+                            double max_rad, double stiffness_Nm_per_rad, double damping_Nms_per_rad,
+                            double limit_damping_Nms_per_rad) {
   double tau = -damping_Nms_per_rad * theta_dot_rad_per_s;
   // The spring starts from zero at the limit, so the torque is continuous there.
-  if (theta_rad > max_rad)
-    tau += stiffness_Nm_per_rad * (max_rad - theta_rad);
-  else if (theta_rad < min_rad)
-    tau += stiffness_Nm_per_rad * (min_rad - theta_rad);
+  if (theta_rad > max_rad) {
+    const double limit = stiffness_Nm_per_rad * (max_rad - theta_rad) -
+                         limit_damping_Nms_per_rad * theta_dot_rad_per_s;
+    tau += std::min(0.0, limit);
+  } else if (theta_rad < min_rad) {
+    const double limit = stiffness_Nm_per_rad * (min_rad - theta_rad) -
+                         limit_damping_Nms_per_rad * theta_dot_rad_per_s;
+    tau += std::max(0.0, limit);
+  }
   return tau;
 }
 

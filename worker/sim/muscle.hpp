@@ -61,11 +61,15 @@ double musculotendon_length(const MuscleParams& muscle, std::span<const double> 
 double musculotendon_velocity(std::span<const double> moment_arms_m,
                               std::span<const double> theta_dot_rad_per_s);
 
-/// Passive joint torque (eq. 5), applied at both limits: -c theta_dot everywhere, plus
-/// k (limit - theta) beyond either limit (restoring toward the range).
+/// Passive joint torque (eq. 5), applied at both limits: -c theta_dot everywhere, plus, beyond
+/// either limit, the spring k (limit - theta) with the limit's own damper -c_limit theta_dot.
+/// The limit's pair only pushes back toward the range: when the damper would pull the joint
+/// further out (it is leaving the limit faster than the spring pushes), the pair gives zero, as
+/// a contact does (Hunt & Crossley 1975). With c_limit = 2 sqrt(k I) (critical), a joint of
+/// inertia I that meets its limit leaves it with e^-2 = 13.5 % of its speed.
 double passive_joint_torque(double theta_rad, double theta_dot_rad_per_s, double min_rad,
-                            double max_rad, double stiffness_Nm_per_rad,
-                            double damping_Nms_per_rad);
+                            double max_rad, double stiffness_Nm_per_rad, double damping_Nms_per_rad,
+                            double limit_damping_Nms_per_rad);
 
 /// First-order activation dynamics (Thelen / SCONE form): da/dt = (u - a) / tau with
 /// tau = tau_act when u > a, else tau_deact.
