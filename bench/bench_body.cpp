@@ -33,7 +33,7 @@ void BM_Flight(benchmark::State& bench) {
   const sim::BodyModel model = paper_model();
   const sim::Controls controls = sim::constant_controls(model, 0.3);
   for (auto _ : bench) {
-    const sim::FlightOutcome out = sim::simulate_flight(model, controls, {});
+    const sim::Outcome out = sim::simulate_flight(model, controls, {});
     benchmark::DoNotOptimize(out.distance_m);
   }
   bench.SetItemsProcessed(bench.iterations());

@@ -1,7 +1,7 @@
-// One paper-case1 evaluation on one core (docs/design.md §9 asks for 2 s or less), with its wall-time
-// breakdown: body, contact detection, contact forces (disk-disk, walls and the body's capsules),
-// integration of the sand. Also the one-off cost of settling the bed, which a worker pays once
-// per config.
+// One paper-case1 evaluation on one core (docs/design.md §9 asks for 2 s or less), with its
+// wall-time breakdown: body, contact detection, contact forces (disk-disk, walls and the body's
+// capsules), integration of the sand. Also the one-off cost of settling the bed, which a worker
+// pays once per config.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -35,7 +35,7 @@ void landing(benchmark::State& bench, v1::SandMode mode) {
   const sim::BodyModel body = sim::build_body_model(c);
   const sim::SandModel sand = sim::build_sand_model(c);
   const sim::Controls zero = sim::constant_controls(body, 0.0);
-  sim::LandingOutcome out;
+  sim::Outcome out;
   for (auto _ : bench) out = sim::simulate_landing(body, sand, zero, nullptr, true);
   bench.counters["body_s"] = out.body_s;
   bench.counters["contact_search_s"] = out.sand.contact_search_s;

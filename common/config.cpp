@@ -158,6 +158,8 @@ void fill_longjump_defaults(RunConfig& c) {
   check_range("simulation.control_spacing_s", sim->control_spacing_s(), 1e-3,
               sim->control_duration_s());
   if (!sim->has_rest_speed_mps()) sim->set_rest_speed_mps(0.05);
+  if (!sim->has_max_joint_overrange_deg()) sim->set_max_joint_overrange_deg(45.0);
+  check_range("simulation.max_joint_overrange_deg", sim->max_joint_overrange_deg(), 0.0, 360.0);
   check_range("simulation.rest_speed_mps", sim->rest_speed_mps(), 0.0, 10.0);
 
   auto* sand = c.mutable_sand();

@@ -4,12 +4,12 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(longjump_sim STATIC
   sim/activation_spline.cpp
   sim/benchmark_problems.cpp
-  sim/capsule_push.cpp
   sim/dem/dem_world.cpp
   sim/dem/settled_bed.cpp
   sim/body_model.cpp
   sim/body_state.cpp
   sim/flight.cpp
+  sim/jump.cpp
   sim/landing.cpp
   sim/multibody.cpp
   sim/muscle.cpp

@@ -9,8 +9,7 @@
 #include "common/problem_info.hpp"
 #include "worker/sim/benchmark_problems.hpp"
 #include "worker/sim/body_model.hpp"
-#include "worker/sim/flight.hpp"
-#include "worker/sim/landing.hpp"
+#include "worker/sim/jump.hpp"
 #include "worker/sim/sand_model.hpp"
 
 namespace longjump {
@@ -62,38 +61,17 @@ class LongjumpEvaluator final : public Evaluator {
       const Bits bits = unpack_bits(packed_genome, layout_.total_bits());
       const sim::Controls controls =
           sim::controls_from_genes(model_, decode_unit_genes(bits, layout_));
-      double distance = 0, effort = 0, load = 0;
-      if (sand_) {
-        const sim::LandingOutcome landing =
-            sim::simulate_landing(model_, *sand_, controls, nullptr);
-        out.counters.set_steps(landing.steps);
-        out.counters.set_particle_steps(landing.particle_steps);
-        out.counters.set_contacts(landing.contacts);
-        if (!landing.ok) {
-          out.error = landing.error;
-          return out;
-        }
-        distance = landing.distance_m;
-        effort = landing.effort;
-        load = landing.peak_joint_load_N;
-      } else {
-        const sim::FlightOutcome flight = sim::simulate_flight(model_, controls, {});
-        out.counters.set_steps(flight.steps);
-        if (!flight.ok) {
-          out.error = flight.error;
-          return out;
-        }
-        if (!flight.touched_down) {
-          out.error = kNoTouchdownReason;
-          return out;
-        }
-        distance = flight.distance_m;
-        effort = flight.effort;
-        load = flight.peak_joint_load_N;
+      const sim::Outcome jump =
+          sim::simulate_jump(model_, sand_ ? &*sand_ : nullptr, controls, nullptr);
+      out.counters.set_steps(jump.steps);
+      out.counters.set_particle_steps(jump.particle_steps);
+      out.counters.set_contacts(jump.contacts);
+      sim::ObjectiveValues values = sim::objective_values(jump, objectives_);
+      if (!values.ok()) {
+        out.error = std::move(values.error);
+        return out;
       }
-      for (const int o : objectives_) {
-        out.objectives.push_back(o == v1::DISTANCE ? distance : o == v1::EFFORT ? effort : load);
-      }
+      out.objectives = std::move(values.values);
       out.ok = true;
     } catch (const std::exception& e) {
       out.error = e.what();

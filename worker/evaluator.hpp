@@ -29,11 +29,6 @@ class Evaluator {
   virtual EvaluationOutcome evaluate(std::string_view packed_genome) const = 0;
 };
 
-/// Why a flight-only evaluation (sand.mode NONE) that never touched down FAILED; `simulate`
-/// reports the same.
-inline constexpr std::string_view kNoTouchdownReason =
-    "the body never reached the sand surface within simulation.duration_s";
-
 /// Builds the evaluator of an effective config (for longjump: the whole model, validating every
 /// number). Throws ConfigError if the config is invalid or this build cannot evaluate it.
 std::unique_ptr<Evaluator> make_evaluator(const RunConfig& effective);

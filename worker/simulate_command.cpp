@@ -6,13 +6,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "common/genome.hpp"
 #include "common/problem_info.hpp"
 #include "worker/evaluator.hpp"
-#include "worker/sim/flight.hpp"
-#include "worker/sim/landing.hpp"
+#include "worker/sim/jump.hpp"
 #include "worker/sto_writer.hpp"
 
 namespace longjump {
@@ -103,14 +103,6 @@ void write_sand_frame(const std::filesystem::path& path, const sim::SandSnapshot
   }
 }
 
-struct Summary {
-  bool ok = false;
-  std::string error;
-  bool touched = false;
-  double time_s = 0, x_m = 0, distance_m = 0, effort = 0, load_N = 0, separation_m = 0;
-  std::uint64_t steps = 0, particle_steps = 0, contacts = 0;
-};
-
 }  // namespace
 
 int run_simulate(const SimulateOptions& options) {
@@ -126,43 +118,17 @@ int run_simulate(const SimulateOptions& options) {
   const sim::Controls controls = controls_for(options, effective, model);
 
   sim::LandingTrace trace;
-  Summary r;
-  const auto start = std::chrono::steady_clock::now();
-  if (effective.sand().mode() == v1::NONE) {
-    const sim::FlightOutcome f = sim::simulate_flight(model, controls, {true, &trace.body});
-    r = {f.ok,
-         f.error,
-         f.touched_down,
-         f.first_contact_time_s,
-         f.first_contact_x_m,
-         f.distance_m,
-         f.effort,
-         f.peak_joint_load_N,
-         f.max_joint_separation_m,
-         f.steps,
-         0,
-         0};
-    if (r.ok && !r.touched) {  // FAILED in the optimiser too (LongjumpEvaluator)
-      r.ok = false;
-      r.error = kNoTouchdownReason;
-    }
-  } else {
-    const sim::SandModel sand = sim::build_sand_model(effective);
+  // The bed is settled before the clock starts: wall_s is the evaluation's, as a worker spends it
+  // (a worker settles once per config).
+  std::optional<sim::SandModel> sand;
+  if (effective.sand().mode() != v1::NONE) {
+    sand.emplace(sim::build_sand_model(effective));
     trace.frame_interval_s = effective.simulation().sand_frame_interval_s();
-    const sim::LandingOutcome l = sim::simulate_landing(model, sand, controls, &trace);
-    r = {l.ok,
-         l.error,
-         l.touched_sand,
-         l.first_contact_time_s,
-         l.first_contact_x_m,
-         l.distance_m,
-         l.effort,
-         l.peak_joint_load_N,
-         l.max_joint_separation_m,
-         l.steps,
-         l.particle_steps,
-         l.contacts};
   }
+  const auto start = std::chrono::steady_clock::now();
+  const sim::Outcome r = sim::simulate_jump(model, sand ? &*sand : nullptr, controls, &trace);
+  const std::vector<int> wanted(effective.objectives().begin(), effective.objectives().end());
+  const sim::ObjectiveValues values = sim::objective_values(r, wanted);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -183,22 +149,21 @@ int run_simulate(const SimulateOptions& options) {
     }
   }
 
+  // Status and reason as the optimiser would record them (sim::objective_values); the
+  // objectives by name even when it failed, for whoever is looking into why.
   nlohmann::ordered_json j;
-  j["status"] = r.ok ? "OK" : "FAILED";
-  j["error"] = r.error;
+  j["status"] = values.ok() ? "OK" : "FAILED";
+  j["error"] = values.error;
   nlohmann::ordered_json objectives = nlohmann::ordered_json::object();
   const ProblemInfo info = problem_info(effective);
-  for (int i = 0; i < effective.objectives_size(); ++i) {
-    const int o = effective.objectives(i);
-    objectives[info.objective_columns[static_cast<std::size_t>(i)]] = o == v1::DISTANCE
-                                                                          ? r.distance_m
-                                                                      : o == v1::EFFORT ? r.effort
-                                                                                        : r.load_N;
-  }
+  for (std::size_t i = 0; i < wanted.size(); ++i)
+    objectives[info.objective_columns[i]] = sim::objective_value(r, wanted[i]);
   j["objectives"] = objectives;
-  j["first_contact"] = {{"touched_down", r.touched}, {"time_s", r.time_s}, {"x_m", r.x_m}};
+  j["first_contact"] = {{"touched_down", r.touched},
+                        {"time_s", r.first_contact_time_s},
+                        {"x_m", r.first_contact_x_m}};
   j["landing_mark_x_m"] = r.distance_m;
-  j["max_joint_separation_m"] = r.separation_m;
+  j["max_joint_separation_m"] = r.max_joint_separation_m;
   j["counters"] = {{"steps", r.steps},
                    {"particle_steps", r.particle_steps},
                    {"contacts", r.contacts},
@@ -209,13 +174,13 @@ int run_simulate(const SimulateOptions& options) {
       "%s: first contact at t = %.4f s, x = %.4f m; distance %.4f m; effort %.6g; "
       "%llu steps in %.3f s\nresults: %s (motion.sto, activations.sto, joint_forces.sto, "
       "objectives.json%s)\n",
-      r.ok ? "OK" : ("FAILED (" + r.error + ")").c_str(), r.time_s, r.x_m, r.distance_m, r.effort,
-      static_cast<unsigned long long>(r.steps), wall_s, options.out_dir.c_str(),
-      trace.frames.empty() ? "" : ", sand/");
+      values.ok() ? "OK" : ("FAILED (" + values.error + ")").c_str(), r.first_contact_time_s,
+      r.first_contact_x_m, r.distance_m, r.effort, static_cast<unsigned long long>(r.steps), wall_s,
+      options.out_dir.c_str(), trace.frames.empty() ? "" : ", sand/");
   std::fflush(stdout);
-  if (!r.ok)
-    std::fprintf(stderr, "longjump-worker simulate: evaluation FAILED: %s\n", r.error.c_str());
-  return r.ok ? 0 : 1;
+  if (!values.ok())
+    std::fprintf(stderr, "longjump-worker simulate: evaluation FAILED: %s\n", values.error.c_str());
+  return values.ok() ? 0 : 1;
 }
 
 }  // namespace longjump

@@ -38,8 +38,7 @@ double mean_distance_m(const Size& size, int shifts) {
   for (int k = 0; k < shifts; ++k) {
     SandModel shifted = sand;
     shifted.pit_start_m += diameter * k / shifts;
-    const LandingOutcome out =
-        simulate_landing(body, shifted, constant_controls(body, 0.0), nullptr);
+    const Outcome out = simulate_landing(body, shifted, constant_controls(body, 0.0), nullptr);
     EXPECT_TRUE(out.ok) << out.error;
     std::printf("radii %.0f-%.0f mm, shift %d: J1 %.4f m\n", 1e3 * size.min_radius_m,
                 1e3 * size.max_radius_m, k, out.distance_m);

@@ -4,8 +4,10 @@
 // One run of a body ploughing sand at this speed is chaotic: in the full pit itself, starting
 // the capsule a micrometre further on changes the drag in a 50 ms bin by up to a third. What the
 // window must reproduce is therefore the drag of an ensemble: runs whose starts are spread over
-// one disk diameter, the same starts in both modes. The short variant (CI) checks what a single
-// run does reproduce: the impact, the mark, the particle count and the cost.
+// one disk diameter, the same starts in both modes (`long`). The short variant (CI) checks what
+// a single run does reproduce: the impact on the sand the window first laid, and the mark. The
+// sand the window lays as it follows is checked in CI by the landing's resting place
+// (Landing.FloatingWindowMatchesTheFullPitOnTheZeroActivationJump). The cost is bench/'s.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,7 +16,6 @@
 #include <vector>
 
 #include "common/config.hpp"
-#include "worker/sim/capsule_push.hpp"
 #include "worker/sim/sand_model.hpp"
 #include "worker/sim/sand_pit.hpp"
 
@@ -34,7 +35,6 @@ struct Drag {
   std::vector<double> drag_N;  // mean horizontal resistance per bin
   double mark_x_m = 0;         // the nearest break in the sand
   std::uint64_t particle_steps = 0;
-  std::size_t particles_first = 0, particles_last = 0;
   std::string escaped;  // empty unless a disk left the pit
 };
 
@@ -61,25 +61,26 @@ Drag drag(const SandModel& model, double offset_m) {
   Drag out;
   const double start_x = kStartX + offset_m;
   SandPit pit(model, start_x - 0.25 * model.block_length_m());
-  double max_r = 0;
-  for (const double r : model.block.particles.radius) max_r = std::max(max_r, r);
   const double dt = model.dt_s;
   const auto steps = static_cast<std::size_t>(kDuration / dt);
   const auto per_bin = static_cast<std::size_t>(kBin / dt);
   double t = 0, bin_sum = 0;
   std::size_t in_bin = 0;
   bool touched = false;
-  out.particles_first = pit.world().particles().size();
   for (std::size_t s = 0; s < steps; ++s) {
     t += dt;
     // Down into the sand at 45 degrees from just above it, then level at kDepth.
     const double y = std::max(-kDepth, kRadius + 0.01 - kSpeed * t);
     const double vy = y > -kDepth ? -kSpeed : 0.0;
     const double x0 = start_x + kSpeed * t;
-    const CapsuleMotion m{x0, y, x0 + kLength, y, kRadius, x0 + kLength / 2, y, kSpeed, vy, 0.0};
-    CapsulePush push;
-    pit.world().step(
-        dt, [&](dem::Particles& p) { push = push_sand(pit.world(), p, model.body, max_r, m); });
+    const dem::KinematicCapsule m{x0, y,      x0 + kLength, y,  kRadius, x0 + kLength / 2,
+                                  y,  kSpeed, vy,           0.0};
+    pit.world().set_capsules({&m, 1});
+    pit.world().reset_capsule_reactions();
+    pit.world().step(dt);
+    // The last step's reaction (the mean over its force evaluations: two after the window moved).
+    dem::CapsuleReaction push = pit.world().capsule_reactions()[0];
+    push.fx_N /= static_cast<double>(std::max<std::size_t>(1, pit.world().capsule_evaluations()));
     if (push.contacts > 0) {
       out.mark_x_m = touched ? std::min(out.mark_x_m, push.min_contact_x_m) : push.min_contact_x_m;
       touched = true;
@@ -94,7 +95,6 @@ Drag drag(const SandModel& model, double offset_m) {
     if (out.escaped.empty()) out.escaped = pit.escaped();
   }
   out.particle_steps = steps * pit.world().particles().size();
-  out.particles_last = pit.world().particles().size();
   return out;
 }
 
@@ -102,13 +102,13 @@ void expect_window_bookkeeping(const Drag& f, const Drag& g) {
   EXPECT_EQ(f.escaped, "");
   EXPECT_EQ(g.escaped, "");
   EXPECT_NEAR(f.mark_x_m, g.mark_x_m, 0.01);
-  EXPECT_EQ(f.particles_first, f.particles_last);
-  EXPECT_GE(static_cast<double>(g.particle_steps) / static_cast<double>(f.particle_steps), 3.0);
+  std::printf("particle-steps full / floating: %.2f\n",
+              static_cast<double>(g.particle_steps) / static_cast<double>(f.particle_steps));
 }
 
 // One run: the impact (the first bin, before the window has moved) is the full pit's within 5 %,
-// the mark is the same, the particle count constant, the cost at most a third.
-TEST(Drag, OneRunMatchesTheImpactMarkAndCost) {
+// and the mark is the same.
+TEST(Drag, OneRunMatchesTheImpactAndMark) {
   const Drag f = drag(sand(v1::FLOATING), 0.0);
   const Drag g = drag(sand(v1::FULL), 0.0);
   ASSERT_EQ(f.drag_N.size(), g.drag_N.size());

@@ -3,6 +3,7 @@
 #include <google/protobuf/text_format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -10,9 +11,14 @@
 namespace longjump::sim::lab {
 namespace {
 
-double max_disk_radius(const SandModel& model) {
-  double r = 0;
-  for (const double v : model.block.particles.radius) r = std::max(r, v);
+// Capsule k's reaction in the last step, averaged over its force evaluations (a step evaluates
+// twice after the world changed).
+dem::CapsuleReaction mean_reaction(const dem::DemWorld& world, std::size_t k) {
+  dem::CapsuleReaction r = world.capsule_reactions()[k];
+  const auto n = static_cast<double>(std::max<std::size_t>(1, world.capsule_evaluations()));
+  r.fx_N /= n;
+  r.fy_N /= n;
+  r.torque_Nm /= n;
   return r;
 }
 
@@ -70,7 +76,7 @@ double bulk_density_kg_m3(const SandModel& model) {
                                                          -model.depth_m() + margin, -margin);
 }
 
-CapsuleMotion motion_of(const CapsuleShape& shape, const RigidState& s) {
+dem::KinematicCapsule motion_of(const CapsuleShape& shape, const RigidState& s) {
   const double hx = 0.5 * shape.length_m * std::cos(s.angle);
   const double hy = 0.5 * shape.length_m * std::sin(s.angle);
   return {s.x - hx, s.y - hy, s.x + hx, s.y + hy, shape.radius_m, s.x, s.y, s.vx, s.vy, s.omega};
@@ -81,8 +87,8 @@ std::vector<Sample> run_intruder(const SandModel& model, dem::DemWorld& world,
                                  double sample_every_s,
                                  const std::function<RigidState(double)>& kinematic, double mass_kg,
                                  double inertia_kg_m2, double force_scale) {
-  const double max_r = max_disk_radius(model);
   const double dt = model.dt_s;
+  world.set_capsule_law(model.body.law);
   const auto steps = static_cast<std::size_t>(std::llround(duration_s / dt));
   const auto every = std::max<std::size_t>(1, static_cast<std::size_t>(sample_every_s / dt));
   std::vector<Sample> out;
@@ -91,9 +97,11 @@ std::vector<Sample> run_intruder(const SandModel& model, dem::DemWorld& world,
   for (std::size_t k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k + 1) * dt;
     if (kinematic) s = kinematic(t);
-    const CapsuleMotion m = motion_of(shape, s);
-    CapsulePush push;
-    world.step(dt, [&](dem::Particles& p) { push = push_sand(world, p, model.body, max_r, m); });
+    const dem::KinematicCapsule m = motion_of(shape, s);
+    world.set_capsules({&m, 1});
+    world.reset_capsule_reactions();
+    world.step(dt);
+    const dem::CapsuleReaction push = mean_reaction(world, 0);
     const double fx = force_scale * push.fx_N, fy = force_scale * push.fy_N;
     if (!kinematic) {
       s.vx += dt * fx / mass_kg;
@@ -131,9 +139,10 @@ Biaxial biaxial(const SandModel& model, double x0, double width, double sigma3, 
   Biaxial out;
   out.disks = sample.size();
   dem::DemWorld world(model.contact, 0.0, {}, std::move(sample));
-  BodySandContact platen = model.body;
+  dem::CapsuleContactLaw platen = model.body.law;
   platen.friction = 0;  // frictionless platens: principal stresses along the axes
-  const double max_r = max_disk_radius(model), pr = 0.05, reach = 0.2;
+  world.set_capsule_law(platen);
+  const double pr = 0.05, reach = 0.2;
   const double dt = model.dt_s;
   // Servo: a platen moves out at gain x (its stress - the target), at most 0.1 m/s. The gain
   // closes a 5 kPa error at 5 cm/s: the sample's stiffness (k_n / slab depth ~ 5e7 Pa) makes
@@ -150,17 +159,19 @@ Biaxial biaxial(const SandModel& model, double x0, double width, double sigma3, 
   std::vector<double> ratios;
   for (std::size_t k = 0; k < steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    CapsulePush left, right, bottom, top;
-    const auto push = [&](double ax, double ay, double bx, double by, dem::Particles& p) {
-      const CapsuleMotion m{ax, ay, bx, by, pr, 0.5 * (ax + bx), 0.5 * (ay + by), 0, 0, 0};
-      return push_sand(world, p, platen, max_r, m);
+    const auto platen_at = [&](double ax, double ay, double bx, double by) {
+      return dem::KinematicCapsule{ax, ay, bx, by, pr, 0.5 * (ax + bx), 0.5 * (ay + by), 0, 0, 0};
     };
-    world.step(dt, [&](dem::Particles& p) {
-      left = push(L - pr, B - reach, L - pr, T + reach, p);
-      right = push(R + pr, B - reach, R + pr, T + reach, p);
-      bottom = push(L - reach, B - pr, R + reach, B - pr, p);
-      top = push(L - reach, T + pr, R + reach, T + pr, p);
-    });
+    const std::array<dem::KinematicCapsule, 4> platens = {
+        platen_at(L - pr, B - reach, L - pr, T + reach),
+        platen_at(R + pr, B - reach, R + pr, T + reach),
+        platen_at(L - reach, B - pr, R + reach, B - pr),
+        platen_at(L - reach, T + pr, R + reach, T + pr)};
+    world.set_capsules(platens);
+    world.reset_capsule_reactions();
+    world.step(dt);
+    const dem::CapsuleReaction left = mean_reaction(world, 0), right = mean_reaction(world, 1);
+    const dem::CapsuleReaction bottom = mean_reaction(world, 2), top = mean_reaction(world, 3);
     const double H = T - B, W = R - L;
     const double s_lat = 0.5 * (-left.fx_N + right.fx_N) / (H * depth);
     const double s_ax = 0.5 * (-bottom.fy_N + top.fy_N) / (W * depth);

@@ -15,7 +15,6 @@
 #include <vector>
 
 #include "common/config.hpp"
-#include "worker/sim/capsule_push.hpp"
 #include "worker/sim/dem/dem_world.hpp"
 #include "worker/sim/sand_model.hpp"
 
@@ -48,8 +47,9 @@ struct Sample {
   std::size_t contacts = 0;   // most disks touching in the sample
 };
 
-/// The capsule's motion as the sand sees it.
-CapsuleMotion motion_of(const CapsuleShape& shape, const RigidState& s);
+/// The capsule as the sand sees it: a kinematic capsule of the world, its reaction the slab's
+/// (reaction_scale 1).
+dem::KinematicCapsule motion_of(const CapsuleShape& shape, const RigidState& s);
 
 /// Moves the capsule through `world` for `duration_s`: `kinematic` gives its state at each time
 /// (a prescribed motion), or, if empty, the capsule is free with `mass_kg` and `inertia_kg_m2`

@@ -311,9 +311,9 @@ TEST(Body, JointLoadFilterAveragesOverItsWindow) {
 
 TEST(Body, ZeroActivationFlightLandsInThePapersWindow) {
   const BodyModel m = build_body_model(paper_config());
-  const FlightOutcome out = simulate_flight(m, constant_controls(m, 0.0), {});
+  const Outcome out = simulate_flight(m, constant_controls(m, 0.0), {});
   ASSERT_TRUE(out.ok) << out.error;
-  ASSERT_TRUE(out.touched_down);
+  ASSERT_TRUE(out.touched);
   EXPECT_GT(out.first_contact_time_s, 0.70);
   EXPECT_LT(out.first_contact_time_s, 0.85);
   EXPECT_EQ(out.effort, 0.0);
@@ -322,17 +322,38 @@ TEST(Body, ZeroActivationFlightLandsInThePapersWindow) {
 
 TEST(Body, EffortIsTheMeanSquaredActivationSum) {
   const BodyModel m = build_body_model(paper_config());
-  const FlightOutcome out = simulate_flight(m, constant_controls(m, 0.5), {});
+  const Outcome out = simulate_flight(m, constant_controls(m, 0.5), {});
   ASSERT_TRUE(out.ok) << out.error;
   // a_i = 0.5 for all 19 muscles: (1/t_f) integral of 19 * 0.25 dt = 4.75.
   EXPECT_NEAR(out.effort, 19 * 0.25, 1e-9);
+}
+
+// A genome that drives a joint far past its range fails as unphysical, naming the joint and the
+// rule. Every muscle fully on drives the knee and hip 15-17 deg past their ranges in flight; the
+// limp body does not leave its ranges at all. At a 10 deg allowance the first fails, the second
+// does not; at the default 45 neither does.
+TEST(Body, AJointDrivenFarPastItsRangeFailsAndSaysWhich) {
+  const auto flight = [](double allowance_deg, double activation) {
+    const BodyModel m = build_body_model(paper_config(
+        [&](RunConfig& c) { c.mutable_simulation()->set_max_joint_overrange_deg(allowance_deg); }));
+    return simulate_flight(m, constant_controls(m, activation), {});
+  };
+  const Outcome strained = flight(10, 1.0);
+  ASSERT_FALSE(strained.ok);
+  EXPECT_TRUE(strained.error.starts_with("the knee at ") ||
+              strained.error.starts_with("the hip at "))
+      << strained.error;
+  EXPECT_NE(strained.error.find("past its range"), std::string::npos) << strained.error;
+  EXPECT_NE(strained.error.find("simulation.max_joint_overrange_deg = 10"), std::string::npos);
+  EXPECT_TRUE(flight(10, 0.0).ok);
+  EXPECT_TRUE(flight(45, 1.0).ok);
 }
 
 TEST(Body, ActivationDynamicsDelaysTheRise) {
   const BodyModel m = build_body_model(paper_config([](RunConfig& c) {
     c.mutable_body()->mutable_muscle_model()->set_activation_dynamics(true);
   }));
-  const FlightOutcome out = simulate_flight(m, constant_controls(m, 1.0), {});
+  const Outcome out = simulate_flight(m, constant_controls(m, 1.0), {});
   ASSERT_TRUE(out.ok) << out.error;
   // From a = 0 under u = 1: a = 1 - exp(-t / tau), so
   // integral of a^2 = T - 2 tau (1 - e^(-T/tau)) + tau/2 (1 - e^(-2T/tau)).
@@ -356,7 +377,7 @@ TEST(Body, EffortIsOverTheControlSpanWhateverTheDuration) {
     const std::size_t points = m.control_points_per_muscle();
     std::vector<double> genes(m.muscles.size() * points, 0.0);
     for (std::size_t i = 0; i < m.muscles.size(); ++i) genes[i * points + points - 1] = 1.0;
-    const FlightOutcome out = simulate_flight(m, controls_from_genes(m, genes), {});
+    const Outcome out = simulate_flight(m, controls_from_genes(m, genes), {});
     EXPECT_EQ(points, 7u);
     return out.effort;
   };
@@ -370,7 +391,7 @@ TEST(Body, DivergenceIsAFailedOutcomeWithAReason) {
     c.mutable_simulation()->set_max_joint_separation_m(1e-16);
     c.mutable_simulation()->set_body_dt_s(0.01);
   }));
-  const FlightOutcome out = simulate_flight(m, constant_controls(m, 1.0), {});
+  const Outcome out = simulate_flight(m, constant_controls(m, 1.0), {});
   EXPECT_FALSE(out.ok);
   EXPECT_NE(out.error.find("simulation.max_joint_separation_m"), std::string::npos) << out.error;
 }

@@ -191,6 +191,7 @@ BodyModel build_body_model(const RunConfig& effective) {
   require_non_negative("simulation.baumgarte_beta_per_s", m.baumgarte_beta_per_s);
   m.max_joint_separation_m = sim.max_joint_separation_m();
   require_positive("simulation.max_joint_separation_m", m.max_joint_separation_m);
+  m.max_joint_overrange_rad = sim.max_joint_overrange_deg() * kDegToRad;
   m.control_spacing_s = sim.control_spacing_s();
   require_positive("simulation.control_spacing_s", m.control_spacing_s);
   m.trace_interval_s = sim.trace_interval_s();

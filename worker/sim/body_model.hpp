@@ -80,6 +80,7 @@ struct BodyModel {
   double baumgarte_alpha_per_s = 0;
   double baumgarte_beta_per_s = 0;
   double max_joint_separation_m = 1e-3;
+  double max_joint_overrange_rad = 0.785;  // past either end of a joint's range: FAILED
   double control_spacing_s = 0.2;
   double control_duration_s = 1.2;  // the knots span [0, this]; J2 is the effort over it
   double rest_speed_mps = 0.05;     // after contact and the last knot: at rest below this

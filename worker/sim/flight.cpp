@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include "worker/sim/muscle.hpp"
@@ -209,9 +211,9 @@ bool BodyIntegrator::step(BodyState& state, double dt) {
   return true;
 }
 
-FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
-                              const FlightOptions& options) {
-  FlightOutcome out;
+Outcome simulate_flight(const BodyModel& model, const Controls& controls,
+                        const FlightOptions& options) {
+  Outcome out;
   BodyState state = takeoff_state(model);
   BodyIntegrator integrator(model, controls, options.baumgarte);
   StepMonitor monitor(model, options.trace);
@@ -242,7 +244,7 @@ FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
       break;
     }
     ++out.steps;
-    out.error = monitor.after_step(step, t0, q_start, state, integrator, out.touched_down);
+    out.error = monitor.after_step(step, t0, q_start, state, integrator, out.touched);
     if (!out.error.empty()) break;
     locate_points(state.q, xs, ys);
     for (std::size_t p = 0; p < points.size(); ++p) {
@@ -251,11 +253,11 @@ FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
       const double f = previous_y[p] / (previous_y[p] - ys[p]);
       const double t_cross = t0 + f * model.body_dt_s;
       const double x_cross = previous_x[p] + f * (xs[p] - previous_x[p]);
-      if (!out.touched_down || t_cross < out.first_contact_time_s) {
+      if (!out.touched || t_cross < out.first_contact_time_s) {
         out.first_contact_time_s = t_cross;
         out.first_contact_x_m = x_cross;
       }
-      out.touched_down = true;
+      out.touched = true;
       out.distance_m = std::min(out.distance_m, x_cross);
     }
     std::swap(previous_x, xs);
@@ -266,11 +268,10 @@ FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
     if (integrator.evaluate(state) && options.trace)
       record_sample(model, state.t_s, state.q, state, *options.trace);
   }
-  if (!out.touched_down) out.distance_m = 0;
+  if (!out.touched) out.distance_m = 0;
   out.effort = monitor.effort(state);
   out.peak_joint_load_N = monitor.peak_joint_load_N();
   out.max_joint_separation_m = monitor.max_joint_separation_m();
-  out.final_state = std::move(state);
   return out;
 }
 
@@ -331,11 +332,28 @@ std::string StepMonitor::after_step(std::uint64_t step, double t0_s,
   }
   const double separation = integrator.max_separation(state);
   max_separation_ = std::max(max_separation_, separation);
+  char why[256];
   if (separation > model_.max_joint_separation_m) {
-    return "joint constraint drift of " + std::to_string(separation) +
-           " m at t = " + std::to_string(state.t_s) +
-           " s exceeds simulation.max_joint_separation_m = " +
-           std::to_string(model_.max_joint_separation_m) + " m";
+    // The numbers in full precision (a tolerance of 1e-6 m would print as 0.000000 otherwise).
+    std::snprintf(why, sizeof why,
+                  "joint constraint drift of %.3g m at t = %.4f s exceeds "
+                  "simulation.max_joint_separation_m = %g m",
+                  separation, state.t_s, model_.max_joint_separation_m);
+    return why;
+  }
+  // A joint far past its range: the controls asked for what no body does.
+  for (const Joint& joint : model_.joints) {
+    const double theta = state.q[3 * joint.child + 2] -
+                         (joint.parent == kWorld ? 0.0 : state.q[3 * joint.parent + 2]);
+    const double past = std::max(theta - joint.max_rad, joint.min_rad - theta);
+    if (past <= model_.max_joint_overrange_rad) continue;
+    constexpr double kDeg = 180.0 / std::numbers::pi;
+    std::snprintf(why, sizeof why,
+                  "the %s at %.1f deg is %.1f deg past its range [%g, %g] deg at t = %.4f s, more "
+                  "than simulation.max_joint_overrange_deg = %g: no body bends that far",
+                  joint.name.c_str(), theta * kDeg, past * kDeg, joint.min_rad * kDeg,
+                  joint.max_rad * kDeg, state.t_s, model_.max_joint_overrange_rad * kDeg);
+    return why;
   }
   return {};
 }

@@ -17,6 +17,7 @@
 #include "worker/sim/body_state.hpp"
 #include "worker/sim/moving_peak.hpp"
 #include "worker/sim/multibody.hpp"
+#include "worker/sim/outcome.hpp"
 
 namespace longjump::sim {
 
@@ -46,21 +47,6 @@ struct FlightTrace {
 struct FlightOptions {
   bool baumgarte = true;         // off only in tests that show the drift
   FlightTrace* trace = nullptr;  // record a trace every model.trace_interval_s
-};
-
-struct FlightOutcome {
-  bool ok = false;
-  std::string error;                // why not ok
-  bool touched_down = false;        // some body point crossed y = 0 going down
-  double first_contact_time_s = 0;  // first crossing, interpolated within the step
-  double first_contact_x_m = 0;
-  double distance_m = 0;         // J1 without sand: smallest x of any downward crossing
-  double effort = 0;             // J2: (1/t_f) integral of sum a_i^2 dt
-  double peak_joint_load_N = 0;  // J3: largest axial compressive force at hip, knee, ankle
-                                 //     after the first contact
-  std::uint64_t steps = 0;
-  double max_joint_separation_m = 0;  // largest constraint violation seen
-  BodyState final_state;
 };
 
 /// The axial (compressive positive) force of joint j along its axial segment's long axis, from the
@@ -103,8 +89,8 @@ class BodyIntegrator {
   std::vector<double> applied_, qdd_, lambda_, theta_, theta_dot_, theta_rest_, activation_;
 };
 
-FlightOutcome simulate_flight(const BodyModel& model, const Controls& controls,
-                              const FlightOptions& options);
+Outcome simulate_flight(const BodyModel& model, const Controls& controls,
+                        const FlightOptions& options);
 
 /// What every evaluation loop does after a body step, whatever touches the body: the trace
 /// sample, the J3 filter after the first contact, and the divergence checks. Shared by the

@@ -20,6 +20,7 @@
 
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/flight.hpp"
+#include "worker/sim/outcome.hpp"
 #include "worker/sim/sand_model.hpp"
 #include "worker/sim/sand_pit.hpp"
 
@@ -32,30 +33,7 @@ struct LandingTrace {
   double frame_interval_s = 0.02;
 };
 
-struct LandingOutcome {
-  bool ok = false;
-  std::string error;
-  bool touched_sand = false;
-  double first_contact_time_s = 0;
-  double first_contact_x_m = 0;
-  double distance_m = 0;         // J1
-  double effort = 0;             // J2
-  double peak_joint_load_N = 0;  // J3
-  double coupled_from_s = 0;     // when the sand was laid
-  std::uint64_t steps = 0;       // body RK4 steps
-  std::uint64_t sand_steps = 0;
-  std::uint64_t particle_steps = 0;
-  std::uint64_t contacts = 0;  // disk-disk, disk-wall and disk-body contact evaluations
-  std::size_t particles = 0;
-  std::size_t columns_moved = 0;
-  double max_joint_separation_m = 0;
-  // Wall-time breakdown, filled when `profile` is set (never part of the results).
-  double body_s = 0;
-  dem::DemTimings sand;
-};
-
-LandingOutcome simulate_landing(const BodyModel& body, const SandModel& sand,
-                                const Controls& controls, LandingTrace* trace,
-                                bool profile = false);
+Outcome simulate_landing(const BodyModel& body, const SandModel& sand, const Controls& controls,
+                         LandingTrace* trace, bool profile = false);
 
 }  // namespace longjump::sim

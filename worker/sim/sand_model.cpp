@@ -53,9 +53,9 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   dem::ContactParams body_law;
   body_law.k_n_N_per_m = c.body_stiffness_n_per_m();
   body_law.restitution = c.body_restitution();
-  m.body.stiffness_N_per_m = c.body_stiffness_n_per_m();
-  m.body.damping_ratio = body_law.damping_ratio();
-  m.body.friction = c.body_friction();
+  m.body.law.stiffness_N_per_m = c.body_stiffness_n_per_m();
+  m.body.law.damping_ratio = body_law.damping_ratio();
+  m.body.law.friction = c.body_friction();
   m.body.width_scale = c.body_width_m() / c.out_of_plane_depth_m();
   m.body.slab_depth_m = c.out_of_plane_depth_m();
 

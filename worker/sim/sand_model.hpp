@@ -14,14 +14,13 @@
 #include <vector>
 
 #include "common/config.hpp"
+#include "worker/sim/dem/capsule_contact.hpp"
 #include "worker/sim/dem/settled_bed.hpp"
 
 namespace longjump::sim {
 
 struct BodySandContact {
-  double stiffness_N_per_m = 1e6;
-  double damping_ratio = 0.5;  // zeta from body_restitution
-  double friction = 0.6;
+  dem::CapsuleContactLaw law;  // each segment's capsule against a disk
   double width_scale = 15;     // body width / out-of-plane depth: slab forces to body forces
   double slab_depth_m = 0.02;  // the slab's out-of-plane depth
 

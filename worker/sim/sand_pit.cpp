@@ -1,7 +1,9 @@
 #include "worker/sim/sand_pit.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace longjump::sim {
 namespace {
@@ -47,6 +49,7 @@ SandPit::SandPit(const SandModel& model, double rear_x_m)
              initial_particles(model, first_column_, members_)) {
   if (model_.mode == v1::FLOATING) world_.set_frozen(front_members(), true);
   set_walls();
+  world_.set_capsule_law(model_.body.law);  // the body's segments, set by the landing each step
 }
 
 const std::vector<std::uint32_t>& SandPit::front_members() const {
@@ -96,6 +99,34 @@ void SandPit::set_walls() {
                     {rear, 0, 0, 1, 0, kInf, false, false},
                     {front, 0, -1, 0, 0, kInf, true, false},
                     {front, 0, 0, 1, -kInf, 0, false, false}});
+}
+
+std::optional<double> SandPit::lay_rear_x(const SandModel& model,
+                                          std::span<const dem::KinematicCapsule> body) {
+  double low_y = std::numeric_limits<double>::infinity(), low_x = 0;
+  double body_rear = std::numeric_limits<double>::infinity();
+  for (const dem::KinematicCapsule& c : body) {
+    body_rear = std::min({body_rear, c.ax - c.radius_m, c.bx - c.radius_m});
+    for (const auto& [x, y] : {std::pair{c.ax, c.ay}, std::pair{c.bx, c.by}}) {
+      const double bottom = y - c.radius_m;
+      if (x > model.pit_start_m - model.coupling_margin_m && bottom < low_y) {
+        low_y = bottom;
+        low_x = x;
+      }
+    }
+  }
+  if (!(low_y < model.coupling_margin_m)) return std::nullopt;
+  return std::min(low_x - 0.25 * model.block_length_m(), body_rear - model.window_rear_margin_m);
+}
+
+std::size_t SandPit::follow(std::span<const dem::KinematicCapsule> body, double t_s) {
+  double front = -std::numeric_limits<double>::infinity();
+  double rear = std::numeric_limits<double>::infinity();
+  for (const dem::KinematicCapsule& c : body) {
+    front = std::max({front, c.ax + c.radius_m, c.bx + c.radius_m});
+    rear = std::min({rear, c.ax - c.radius_m, c.bx - c.radius_m});
+  }
+  return follow(front, rear, t_s);
 }
 
 std::size_t SandPit::follow(double body_front_x_m, double body_rear_x_m, double t_s) {

@@ -14,6 +14,8 @@
 // Must never: do I/O, or change the particle count.
 #pragma once
 
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -37,10 +39,20 @@ class SandPit {
   double rear_x_m() const;
   double front_x_m() const;
 
+  /// Whether the sand is to be laid for a body made of these capsules, and where: once a capsule's
+  /// end over the pit (beyond pit_start_m - coupling_margin_m) comes within coupling_margin_m of
+  /// the surface. Returns the rear x to construct the pit with: a quarter of the window behind
+  /// that point, and never in front of a body part trailing behind it (an arm swung back lands
+  /// too), or nothing while the body is still clear of the sand.
+  static std::optional<double> lay_rear_x(const SandModel& model,
+                                          std::span<const dem::KinematicCapsule> body);
+
   /// FLOATING: moves rear columns to the front while the front is less than the lead ahead of
   /// the body's front and the rear column lies wholly more than the rear margin behind the body's
   /// rearmost point. Returns how many columns moved.
   std::size_t follow(double body_front_x_m, double body_rear_x_m, double t_s);
+  /// The same for a body made of these capsules (its extent: their ends and radii).
+  std::size_t follow(std::span<const dem::KinematicCapsule> body, double t_s);
 
   /// Empty if every disk is inside the pit's bounds (widened by escape_distance_m); otherwise
   /// why not.

@@ -2,13 +2,50 @@
 // a capsule, the set of points within `capsule_radius` of the segment line from a to b, and the
 // disk touches it at the closest point of that line, as in Box2D's capsule-circle manifold.
 //
+// The capsules are kinematic shapes of the DEM world (DemWorld::set_capsules): the caller places
+// them before each step, as it places walls, and the world's force pass applies the law below to
+// every disk touching one and sums each capsule's reaction.
+//
+// The law: normal, a spring-dashpot on the capsule-disk overlap (damping ratio on the disk's mass:
+// the body is far heavier), never pulling; tangential, Coulomb friction regularised to a viscous
+// force below the slip speed at which it reaches the cap.
+//
 // Must never: allocate or do I/O (it runs for every disk near the body at every step).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <limits>
 
 namespace longjump::sim::dem {
+
+/// The capsule-disk contact law (from sand.body_stiffness_N_per_m, body_restitution,
+/// body_friction).
+struct CapsuleContactLaw {
+  double stiffness_N_per_m = 1e6;
+  double damping_ratio = 0.5;  // zeta, of the critical damping 2 sqrt(m_disk k)
+  double friction = 0.6;
+};
+
+/// A capsule's shape and rigid motion at the instant of the next step's force evaluations.
+struct KinematicCapsule {
+  double ax = 0, ay = 0, bx = 0, by = 0;  // axis end points (m)
+  double radius_m = 0;
+  double com_x = 0, com_y = 0;       // the point its velocity and torque refer to
+  double vx = 0, vy = 0, omega = 0;  // velocity of that point, angular velocity
+  /// The reaction is summed times this: the breadth the slab's depth stands for (a body segment
+  /// 0.35 m across on a 2 cm slab: 17.5), 1 for the slab's own forces.
+  double reaction_scale = 1;
+};
+
+/// What the sand did to one capsule, summed over the force evaluations since the last reset.
+struct CapsuleReaction {
+  double fx_N = 0, fy_N = 0;
+  double torque_Nm = 0;      // about (com_x, com_y)
+  std::size_t contacts = 0;  // disk contacts, summed over the evaluations
+  double min_contact_x_m = std::numeric_limits<double>::infinity();  // of any contact point
+};
 
 struct CapsuleDiskContact {
   bool touching = false;

@@ -170,6 +170,73 @@ DemWorld::DemWorld(const ContactParams& params, double gravity_mps2, std::vector
   double min_r = std::numeric_limits<double>::infinity();
   for (const double r : p_.radius) min_r = std::min(min_r, r);
   skin_ = p_.size() > 0 ? 0.25 * min_r : 0.0;
+  for (const double r : p_.radius) max_radius_ = std::max(max_radius_, r);
+}
+
+void DemWorld::set_capsules(std::span<const KinematicCapsule> capsules) {
+  if (capsules.size() != capsules_.size()) {
+    reactions_.assign(capsules.size(), CapsuleReaction{});
+    capsule_evaluations_ = 0;
+  }
+  capsules_.assign(capsules.begin(), capsules.end());  // no allocation once at its size
+}
+
+void DemWorld::reset_capsule_reactions() {
+  std::fill(reactions_.begin(), reactions_.end(), CapsuleReaction{});
+  capsule_evaluations_ = 0;
+}
+
+// Every disk touching a capsule (docs/model.md "Body contact"; the law in capsule_contact.hpp),
+// visited through the grid of this evaluation in its fixed order, so the sums are reproducible.
+void DemWorld::capsule_forces() {
+  if (capsules_.empty()) return;
+  ++capsule_evaluations_;
+  for (std::size_t k = 0; k < capsules_.size(); ++k) {
+    const KinematicCapsule& m = capsules_[k];
+    double fx_sum = 0, fy_sum = 0, torque_sum = 0, min_x = 0;
+    std::size_t touching = 0;
+    const double reach = m.radius_m + max_radius_;
+    for_each_near(
+        std::min(m.ax, m.bx) - reach, std::min(m.ay, m.by) - reach, std::max(m.ax, m.bx) + reach,
+        std::max(m.ay, m.by) + reach, [&](std::uint32_t i) {
+          const CapsuleDiskContact c = capsule_disk_contact(m.ax, m.ay, m.bx, m.by, m.radius_m,
+                                                            p_.x[i], p_.y[i], p_.radius[i]);
+          if (!c.touching) return;
+          const double nx = c.normal_x, ny = c.normal_y;
+          // The contact point on the capsule's surface, and both bodies' velocities there.
+          const double px = c.point_x + nx * m.radius_m;
+          const double py = c.point_y + ny * m.radius_m;
+          const double body_vx = m.vx - m.omega * (py - m.com_y);
+          const double body_vy = m.vy + m.omega * (px - m.com_x);
+          const double disk_vx = p_.vx[i] + p_.omega[i] * p_.radius[i] * ny;
+          const double disk_vy = p_.vy[i] - p_.omega[i] * p_.radius[i] * nx;
+          const double rel_x = disk_vx - body_vx, rel_y = disk_vy - body_vy;
+          const double approach = -(rel_x * nx + rel_y * ny);
+          const double critical = 2.0 * std::sqrt(p_.mass[i] * capsule_law_.stiffness_N_per_m);
+          const double f_n = std::max(0.0, capsule_law_.stiffness_N_per_m * c.overlap_m +
+                                               capsule_law_.damping_ratio * critical * approach);
+          const double tx = -ny, ty = nx;
+          const double slip = rel_x * tx + rel_y * ty;
+          const double f_t = -std::copysign(
+              std::min(capsule_law_.friction * f_n, critical * std::abs(slip)), slip);
+          const double fx = f_n * nx + f_t * tx, fy = f_n * ny + f_t * ty;
+          p_.fx[i] += fx;
+          p_.fy[i] += fy;
+          p_.torque[i] -= p_.radius[i] * f_t;
+          fx_sum -= fx;
+          fy_sum -= fy;
+          torque_sum -= (px - m.com_x) * fy - (py - m.com_y) * fx;
+          min_x = touching == 0 ? px : std::min(min_x, px);
+          ++touching;
+        });
+    if (touching == 0) continue;
+    CapsuleReaction& r = reactions_[k];
+    r.fx_N += m.reaction_scale * fx_sum;
+    r.fy_N += m.reaction_scale * fy_sum;
+    r.torque_Nm += m.reaction_scale * torque_sum;
+    r.contacts += touching;
+    r.min_contact_x_m = std::min(r.min_contact_x_m, min_x);
+  }
 }
 
 bool DemWorld::moved_half_a_skin() const {
@@ -292,7 +359,7 @@ void DemWorld::set_frozen(const std::vector<std::uint32_t>& indices, bool frozen
   forces_valid_ = false;
 }
 
-void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& external) {
+void DemWorld::compute_forces(double dt) {
   using Clock = std::chrono::steady_clock;
   const auto started = profiling_ ? Clock::now() : Clock::time_point{};
   const std::size_t n = p_.size();
@@ -352,7 +419,7 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
     ++contact_evaluations_;
     ++active_;
   }
-  if (external) external(p_);
+  capsule_forces();
   if (profiling_) {
     const auto done = Clock::now();
     timings_.contact_search_s += std::chrono::duration<double>(searched - started).count();
@@ -360,13 +427,13 @@ void DemWorld::compute_forces(double dt, const std::function<void(Particles&)>& 
   }
 }
 
-void DemWorld::step(double dt, const std::function<void(Particles&)>& external) {
+void DemWorld::step(double dt) {
   using Clock = std::chrono::steady_clock;
   const auto started = profiling_ ? Clock::now() : Clock::time_point{};
   const double before = timings_.contact_search_s + timings_.contact_forces_s;
   const std::size_t n = p_.size();
   if (!forces_valid_) {
-    compute_forces(dt, external);
+    compute_forces(dt);
     forces_valid_ = true;
   }
   old_fx_.assign(p_.fx.begin(), p_.fx.end());
@@ -387,7 +454,7 @@ void DemWorld::step(double dt, const std::function<void(Particles&)>& external) 
     p_.vy[i] += half * p_.fy[i];
     p_.omega[i] += half_rot * p_.torque[i];
   }
-  compute_forces(dt, external);
+  compute_forces(dt);
   // Correct the prediction: v_end = v_half + dt/2 a_new.
   for (std::size_t i = 0; i < n; ++i) {
     const double half = 0.5 * dt * inv_mass_[i];

@@ -14,10 +14,11 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <limits>
+#include <span>
 #include <vector>
 
+#include "worker/sim/dem/capsule_contact.hpp"
 #include "worker/sim/dem/contact_law.hpp"
 
 namespace longjump::sim::dem {
@@ -68,7 +69,7 @@ struct Contact {
 /// Where a step's time goes, accumulated when profiling is on (wall seconds; never in results).
 struct DemTimings {
   double contact_search_s = 0;  // grid and contact list
-  double contact_forces_s = 0;  // the contact law, and the external forces (the body's push)
+  double contact_forces_s = 0;  // the contact law, disks with disks, walls and capsules
   double integration_s = 0;     // kicks and drift
 };
 
@@ -77,9 +78,23 @@ class DemWorld {
   DemWorld(const ContactParams& params, double gravity_mps2, std::vector<Wall> walls,
            Particles particles);
 
-  /// Advances by dt_s. `external`, if given, adds forces to the particles (the body's contacts)
-  /// after the contact forces of each evaluation, at the end-of-step positions.
-  void step(double dt_s, const std::function<void(Particles&)>& external = {});
+  /// Advances by dt_s.
+  void step(double dt_s);
+
+  /// The kinematic capsules (the body's segments, or a rig's platens) at the instant of the next
+  /// step's force evaluations. The world never moves them; its force pass applies `law` to every
+  /// disk touching one, after the disks' and walls' contacts, and adds each capsule's reaction
+  /// (times its reaction_scale) to capsule_reactions(). A different number of capsules than
+  /// before resets the reactions.
+  void set_capsules(std::span<const KinematicCapsule> capsules);
+  void set_capsule_law(const CapsuleContactLaw& law) { capsule_law_ = law; }
+  /// Zeroes the reactions and the evaluation count (e.g. at the start of a body step).
+  void reset_capsule_reactions();
+  /// One per capsule, summed over the force evaluations since the last reset.
+  const std::vector<CapsuleReaction>& capsule_reactions() const { return reactions_; }
+  /// Force evaluations since the last reset (a step evaluates once, or twice after a change of
+  /// particles or walls).
+  std::size_t capsule_evaluations() const { return capsule_evaluations_; }
 
   /// Calls f(i) for every particle whose centre lies in the box, using the cell grid of the last
   /// force evaluation (so it sees the positions of the last step), in ascending cell then index
@@ -142,7 +157,8 @@ class DemWorld {
  private:
   void find_contacts();
   bool moved_half_a_skin() const;
-  void compute_forces(double dt_s, const std::function<void(Particles&)>& external);
+  void compute_forces(double dt_s);
+  void capsule_forces();
 
   ContactParams params_;
   double zeta_ = 0;           // params_.damping_ratio()
@@ -170,6 +186,11 @@ class DemWorld {
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<double> inv_mass_, inv_inertia_;  // 0 for a frozen particle
   std::vector<std::uint8_t> forget_;  // per particle: drop its contact history at the next search
+  double max_radius_ = 0;
+  std::vector<KinematicCapsule> capsules_;
+  std::vector<CapsuleReaction> reactions_;
+  CapsuleContactLaw capsule_law_;
+  std::size_t capsule_evaluations_ = 0;
 };
 
 }  // namespace longjump::sim::dem

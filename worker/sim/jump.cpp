@@ -1,0 +1,33 @@
+#include "worker/sim/jump.hpp"
+
+#include "common/config.hpp"
+
+namespace longjump::sim {
+
+Outcome simulate_jump(const BodyModel& body, const SandModel* sand, const Controls& controls,
+                      LandingTrace* trace) {
+  if (sand) return simulate_landing(body, *sand, controls, trace);
+  return simulate_flight(body, controls, {true, trace ? &trace->body : nullptr});
+}
+
+double objective_value(const Outcome& outcome, int objective) {
+  return objective == v1::DISTANCE ? outcome.distance_m
+         : objective == v1::EFFORT ? outcome.effort
+                                   : outcome.peak_joint_load_N;
+}
+
+ObjectiveValues objective_values(const Outcome& outcome, std::span<const int> objectives) {
+  ObjectiveValues out;
+  if (!outcome.ok) {
+    out.error = outcome.error;
+    return out;
+  }
+  if (!outcome.touched) {  // the landing fails on this itself; a flight alone is OK without it
+    out.error = kNoTouchdownReason;
+    return out;
+  }
+  for (const int o : objectives) out.values.push_back(objective_value(outcome, o));
+  return out;
+}
+
+}  // namespace longjump::sim
