@@ -20,19 +20,16 @@
 namespace longjump::sim {
 namespace {
 
-// duration_s 0: the preset's (2 s, ending once the body rests).
-RunConfig config_with(v1::SandMode mode, double duration_s = 0) {
+// The preset's landing: 2 s, ending once the body rests.
+RunConfig config_with(v1::SandMode mode) {
   RunConfig c = load_preset("paper-case2");
   c.mutable_sand()->set_mode(mode);
-  if (duration_s > 0) c.mutable_simulation()->set_duration_s(duration_s);
   return make_effective(c);
 }
 
 struct PitSetup {
-  explicit PitSetup(v1::SandMode mode, double duration_s = 0)
-      : config(config_with(mode, duration_s)),
-        body(build_body_model(config)),
-        sand(build_sand_model(config)) {}
+  explicit PitSetup(v1::SandMode mode)
+      : config(config_with(mode)), body(build_body_model(config)), sand(build_sand_model(config)) {}
   RunConfig config;
   BodyModel body;
   SandModel sand;
@@ -42,20 +39,16 @@ const PitSetup& floating() {
   static const PitSetup s(v1::FLOATING);
   return s;
 }
-// The floating window against the full pit over the paper's 1.2 s, the impact and the first
-// half second in the sand (the full pit over 2 s would triple the cost of CI).
-const PitSetup& floating_short() {
-  static const PitSetup s(v1::FLOATING, 1.2);
-  return s;
-}
-const PitSetup& full_short() {
-  static const PitSetup s(v1::FULL, 1.2);
+// The full pit over the whole landing (2 s, ending once the body rests), against which the
+// floating window is checked: the landing goes on over sand the window laid as it followed.
+const PitSetup& full() {
+  static const PitSetup s(v1::FULL);
   return s;
 }
 
 // The limp body's landing (every activation zero), simulated once for the tests below.
 struct ZeroLanding {
-  LandingOutcome out;
+  Outcome out;
   LandingTrace trace;
 };
 const ZeroLanding& zero_landing() {
@@ -69,7 +62,7 @@ const ZeroLanding& zero_landing() {
 }
 
 TEST(Landing, ZeroActivationJumpLandsLikeThePapersFigure3) {
-  const LandingOutcome& out = zero_landing().out;
+  const Outcome& out = zero_landing().out;
   const LandingTrace& trace = zero_landing().trace;
   ASSERT_TRUE(out.ok) << out.error;
   EXPECT_GT(out.first_contact_time_s, 0.70);
@@ -80,10 +73,9 @@ TEST(Landing, ZeroActivationJumpLandsLikeThePapersFigure3) {
   EXPECT_TRUE(std::isfinite(out.peak_joint_load_N));
   EXPECT_GT(out.peak_joint_load_N, 0.0);
   EXPECT_EQ(out.effort, 0.0);
-  // The window followed the athlete, and its particle count never changed.
+  // The window followed the athlete (whether it laid its sand right: FloatingWindowMatches...).
   EXPECT_GT(out.columns_moved, 0u);
   ASSERT_GE(trace.frames.size(), 2u);
-  for (const auto& frame : trace.frames) EXPECT_EQ(frame.x.size(), out.particles);
   // Particles carried forward (the paper's Fig. 3): after the first contact, disks the body
   // sweeps along move forward at more than 1 m/s.
   std::size_t carried = 0;
@@ -145,7 +137,7 @@ RunConfig braced_config() {
 }
 
 struct Braced {
-  LandingOutcome out;
+  Outcome out;
   double rest_x_m = 0;  // centre of mass at the end
   double rise_m = 0;    // largest rise of the centre of mass after the first contact
   bool rested = false;  // the rest criterion ended the evaluation before duration_s
@@ -203,8 +195,8 @@ TEST(Landing, DISABLED_BracedLandingComesToRestNearItsMark) {
 TEST(Landing, IsBitIdenticalRunToRun) {
   const PitSetup& s = floating();
   const Controls zero = constant_controls(s.body, 0.0);
-  const LandingOutcome a = simulate_landing(s.body, s.sand, zero, nullptr);
-  const LandingOutcome b = simulate_landing(s.body, s.sand, zero, nullptr);
+  const Outcome a = simulate_landing(s.body, s.sand, zero, nullptr);
+  const Outcome b = simulate_landing(s.body, s.sand, zero, nullptr);
   EXPECT_EQ(a.distance_m, b.distance_m);
   EXPECT_EQ(a.peak_joint_load_N, b.peak_joint_load_N);
   EXPECT_EQ(a.first_contact_time_s, b.first_contact_time_s);
@@ -214,16 +206,21 @@ TEST(Landing, IsBitIdenticalRunToRun) {
   EXPECT_EQ(again.block.particles.x, s.sand.block.particles.x);
 }
 
-// J3 is chaotic: its peak is a knee or hip load on sand the feet have already stirred, or the
-// heel's impact on whichever disks lie under it, and shifting the whole full pit by a third of a
+// The floating window against the full pit over the whole landing, until the body rests: the
+// limp body trips, dives onto its arms 2 m on and slides 2 m more, over sand the window laid as
+// it followed. A landing in coarse sand is chaotic at the scale of a disk: J3 is a knee or hip
+// load on sand the feet have already stirred, and shifting the whole full pit by a third of a
 // disk moves it by up to a quarter (the floating window's pit moves it as much). So a landing is
 // compared on kShifts pits shifted by fractions of a disk diameter, in both modes: J1 within
-// 2 cm on every pit, the mean J3 within 10 %, the particle-steps at most a third.
+// 2 cm on every pit, the mean J3 within 10 %, and the mean resting place of the centre of mass
+// within the full pit's own scatter over the shifts (at least 5 cm). A window that laid its
+// sand wrong (a gap, a step, a frozen face in the way) would stop or trip the slide elsewhere.
 constexpr int kShifts = 3;
 
 struct Landings {
-  std::vector<LandingOutcome> runs;
-  double mean_J3_N = 0;
+  std::vector<Outcome> runs;
+  std::vector<double> rest_x_m;  // the centre of mass at the end
+  double mean_J3_N = 0, mean_rest_x_m = 0;
   double particle_steps = 0;
 };
 
@@ -235,48 +232,60 @@ Landings land_on_shifted_pits(const PitSetup& setup, const Controls& controls) {
   for (int k = 0; k < kShifts; ++k) {
     SandModel shifted = setup.sand;
     shifted.pit_start_m += diameter * k / kShifts;
-    out.runs.push_back(simulate_landing(setup.body, shifted, controls, nullptr));
+    LandingTrace trace;
+    trace.frame_interval_s = 1e9;  // the body's trace only (and the first and last frames)
+    out.runs.push_back(simulate_landing(setup.body, shifted, controls, &trace));
+    out.rest_x_m.push_back(trace.body.com_m.empty() ? 0.0 : trace.body.com_m.back().x);
     out.mean_J3_N += out.runs.back().peak_joint_load_N / kShifts;
+    out.mean_rest_x_m += out.rest_x_m.back() / kShifts;
     out.particle_steps += static_cast<double>(out.runs.back().particle_steps);
   }
   return out;
 }
 
 void expect_floating_matches_full(const Controls& controls, const std::string& name) {
-  const Landings f = land_on_shifted_pits(floating_short(), controls);
-  const Landings p = land_on_shifted_pits(full_short(), controls);
+  const Landings f = land_on_shifted_pits(floating(), controls);
+  const Landings p = land_on_shifted_pits(full(), controls);
   for (int k = 0; k < kShifts; ++k) {
-    const LandingOutcome& a = f.runs[static_cast<std::size_t>(k)];
-    const LandingOutcome& b = p.runs[static_cast<std::size_t>(k)];
+    const auto i = static_cast<std::size_t>(k);
+    const Outcome& a = f.runs[i];
+    const Outcome& b = p.runs[i];
     ASSERT_EQ(a.ok, b.ok) << a.error << " / " << b.error;
     ASSERT_TRUE(a.ok) << a.error;
     EXPECT_NEAR(a.distance_m, b.distance_m, 0.02) << "shift " << k;
-    std::printf("%s, shift %d: floating %.4f m %.0f N, full %.4f m %.0f N\n", name.c_str(), k,
-                a.distance_m, a.peak_joint_load_N, b.distance_m, b.peak_joint_load_N);
+    std::printf(
+        "%s, shift %d: floating J1 %.4f m J3 %.0f N rest %.3f m; full %.4f m %.0f N %.3f m\n",
+        name.c_str(), k, a.distance_m, a.peak_joint_load_N, f.rest_x_m[i], b.distance_m,
+        b.peak_joint_load_N, p.rest_x_m[i]);
   }
+  const auto [low, high] = std::minmax_element(p.rest_x_m.begin(), p.rest_x_m.end());
+  const double scatter = std::max(0.05, *high - *low);
+  // What the window saves (printed, not tested: it follows from the particle counts; bench/).
   const double cost_ratio = p.particle_steps / f.particle_steps;
-  std::printf("%s: mean J3 floating %.0f N, full %.0f N (%+.1f %%), cost ratio %.2f\n",
-              name.c_str(), f.mean_J3_N, p.mean_J3_N, 100 * (f.mean_J3_N / p.mean_J3_N - 1),
-              cost_ratio);
+  std::printf(
+      "%s: mean J3 floating %.0f N, full %.0f N (%+.1f %%); mean rest floating %.3f m, full "
+      "%.3f m (full's scatter %.3f m); particle-steps full / floating %.2f\n",
+      name.c_str(), f.mean_J3_N, p.mean_J3_N, 100 * (f.mean_J3_N / p.mean_J3_N - 1),
+      f.mean_rest_x_m, p.mean_rest_x_m, scatter, cost_ratio);
   testing::Test::RecordProperty(name + "_cost_ratio", std::to_string(cost_ratio));
   EXPECT_NEAR(f.mean_J3_N, p.mean_J3_N, 0.10 * p.mean_J3_N);
-  EXPECT_GE(cost_ratio, 3.0);
+  EXPECT_NEAR(f.mean_rest_x_m, p.mean_rest_x_m, scatter);
 }
 
 TEST(Landing, FloatingWindowMatchesTheFullPitOnTheZeroActivationJump) {
-  expect_floating_matches_full(constant_controls(floating_short().body, 0.0), "zero activation");
+  expect_floating_matches_full(constant_controls(floating().body, 0.0), "zero activation");
 }
 
 // Five random genomes (seeded): the long variant of the check above.
 TEST(LandingLong, FloatingWindowMatchesTheFullPitOnRandomGenomes) {
-  const ProblemInfo info = problem_info(floating_short().config);
+  const ProblemInfo info = problem_info(floating().config);
   Rng rng(2026, 12);
   for (int g = 0; g < 5; ++g) {
     Bits bits(info.layout.total_bits());
     for (auto& b : bits) b = static_cast<std::uint8_t>(rng.below(2));
     SCOPED_TRACE("genome " + std::to_string(g));
     expect_floating_matches_full(
-        controls_from_genes(floating_short().body, decode_unit_genes(bits, info.layout)),
+        controls_from_genes(floating().body, decode_unit_genes(bits, info.layout)),
         "genome " + std::to_string(g));
   }
 }
