@@ -23,6 +23,7 @@ longjump_target_warnings(longjump_sim)
 add_library(longjump_worker STATIC
   evaluator.cpp
   evaluation_pool.cpp
+  landing_figure.cpp
   simulate_command.cpp
   sto_writer.cpp
   worker_service.cpp)

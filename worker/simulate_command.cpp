@@ -12,6 +12,7 @@
 #include "common/genome.hpp"
 #include "common/problem_info.hpp"
 #include "worker/evaluator.hpp"
+#include "worker/landing_figure.hpp"
 #include "worker/sim/jump.hpp"
 #include "worker/sto_writer.hpp"
 
@@ -136,6 +137,7 @@ int run_simulate(const SimulateOptions& options) {
   write_sto(options.out_dir / "motion.sto", motion_table(model, trace.body));
   write_sto(options.out_dir / "activations.sto", activation_table(model, trace.body));
   write_sto(options.out_dir / "joint_forces.sto", joint_force_table(model, trace.body));
+  std::ofstream(options.out_dir / "landing.svg") << landing_svg(model, trace, r);
   if (!trace.frames.empty() || !trace.marks.empty()) {
     std::filesystem::create_directories(options.out_dir / "sand");
     char name[64];
@@ -173,7 +175,7 @@ int run_simulate(const SimulateOptions& options) {
   std::printf(
       "%s: first contact at t = %.4f s, x = %.4f m; distance %.4f m; effort %.6g; "
       "%llu steps in %.3f s\nresults: %s (motion.sto, activations.sto, joint_forces.sto, "
-      "objectives.json%s)\n",
+      "landing.svg, objectives.json%s)\n",
       values.ok() ? "OK" : ("FAILED (" + values.error + ")").c_str(), r.first_contact_time_s,
       r.first_contact_x_m, r.distance_m, r.effort, static_cast<unsigned long long>(r.steps), wall_s,
       options.out_dir.c_str(), trace.frames.empty() ? "" : ", sand/");
