@@ -52,7 +52,8 @@ StoTable motion_table(const sim::BodyModel& model, const sim::FlightTrace& trace
   for (const auto& s : model.segments) {
     for (const char* c : {"_x", "_y", "_angle"}) t.labels.push_back(s.name + c);
   }
-  for (const auto& j : model.joints) t.labels.push_back(j.name + "_angle");
+  // `_joint_angle`, not `_angle`: the toe joint's angle would share the toe segment's label.
+  for (const auto& j : model.joints) t.labels.push_back(j.name + "_joint_angle");
   t.labels.insert(t.labels.end(), {"com_x", "com_y"});
   for (std::size_t r = 0; r < trace.time_s.size(); ++r) {
     std::vector<double> row;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -64,6 +65,12 @@ TEST_F(Simulate, ZeroActivationWritesOpenSimStorageAndObjectives) {
     std::getline(lines, line);
     EXPECT_EQ(line.rfind("time\t", 0), 0u) << name;
     EXPECT_EQ(std::count(line.begin(), line.end(), '\t') + 1, columns) << name;
+    // A tool picks a column by its label: no two may share one.
+    std::set<std::string> labels;
+    std::istringstream fields(line);
+    for (std::string label; std::getline(fields, label, '\t');) {
+      EXPECT_TRUE(labels.insert(label).second) << name << ": two columns " << label;
+    }
     int data_rows = 0;
     while (std::getline(lines, line)) {
       ++data_rows;
