@@ -21,6 +21,7 @@ longjump_target_warnings(longjump_sim)
 
 # The worker service: evaluators, threads, the DEALER loop, and the simulate command's files.
 add_library(longjump_worker STATIC
+  coordinate_table.cpp
   evaluator.cpp
   evaluation_pool.cpp
   simulate_command.cpp

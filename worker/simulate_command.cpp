@@ -10,6 +10,7 @@
 
 #include "common/genome.hpp"
 #include "common/problem_info.hpp"
+#include "worker/coordinate_table.hpp"
 #include "worker/evaluator.hpp"
 #include "worker/sim/flight.hpp"
 #include "worker/sim/landing.hpp"
@@ -171,6 +172,7 @@ int run_simulate(const SimulateOptions& options) {
   write_sto(options.out_dir / "motion.sto", motion_table(model, trace.body));
   write_sto(options.out_dir / "activations.sto", activation_table(model, trace.body));
   write_sto(options.out_dir / "joint_forces.sto", joint_force_table(model, trace.body));
+  write_sto(options.out_dir / "motion.mot", coordinate_table(model, trace.body));
   if (!trace.frames.empty() || !trace.marks.empty()) {
     std::filesystem::create_directories(options.out_dir / "sand");
     char name[64];
@@ -208,8 +210,8 @@ int run_simulate(const SimulateOptions& options) {
 
   std::printf(
       "%s: first contact at t = %.4f s, x = %.4f m; distance %.4f m; effort %.6g; "
-      "%llu steps in %.3f s\nresults: %s (motion.sto, activations.sto, joint_forces.sto, "
-      "objectives.json%s)\n",
+      "%llu steps in %.3f s\nresults: %s (motion.sto, motion.mot, activations.sto, "
+      "joint_forces.sto, objectives.json%s)\n",
       r.ok ? "OK" : ("FAILED (" + r.error + ")").c_str(), r.time_s, r.x_m, r.distance_m, r.effort,
       static_cast<unsigned long long>(r.steps), wall_s, options.out_dir.c_str(),
       trace.frames.empty() ? "" : ", sand/");

@@ -1,6 +1,8 @@
 // OpenSim storage (.sto) files: a header (name, version, nRows, nColumns, inDegrees, endheader),
 // a tab-separated row of column labels starting with `time`, then one row per sample. OpenSim's
-// GUI and its Python API read them as they are.
+// GUI and its Python API read them as they are. OpenSim's motion (.mot) files have the same
+// header and data ("Motion (.mot) Files" and "Storage (.sto) Files" in OpenSim's documentation):
+// `motion.mot` is written here too.
 //
 // Must never: reorder or drop rows (the caller's samples are the file's rows).
 #pragma once

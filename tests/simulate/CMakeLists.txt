@@ -1,4 +1,5 @@
-longjump_test(test_simulate_command LABEL integration SOURCES test_simulate_command.cpp
-  LIBS nlohmann_json::nlohmann_json)
+longjump_test(test_simulate_command LABEL integration
+  SOURCES test_simulate_command.cpp storage_reader.cpp
+  LIBS longjump_common nlohmann_json::nlohmann_json)
 target_compile_definitions(test_simulate_command PRIVATE LONGJUMP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(test_simulate_command longjump-worker)

@@ -3,6 +3,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -10,33 +12,47 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "common/config_files.hpp"
+#include "tests/simulate/storage_reader.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using longjump::test::read_storage;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path make_temp_dir() {
+  std::string pattern = (fs::temp_directory_path() / "ljsimulate-XXXXXX").string();
+  return mkdtemp(pattern.data());
+}
+
+// Runs the worker binary with `args`, its output streams in `dir`; returns the exit code.
+int run_worker(const std::string& args, const fs::path& dir) {
+  const std::string command = std::string(LONGJUMP_BIN_DIR) + "/longjump-worker simulate " + args +
+                              " > " + (dir / "stdout").string() + " 2> " +
+                              (dir / "stderr").string();
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
 
 class Simulate : public testing::Test {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "ljsimulate-XXXXXX").string();
-    dir_ = mkdtemp(pattern.data());
-  }
+  void SetUp() override { dir_ = make_temp_dir(); }
   void TearDown() override { fs::remove_all(dir_); }
 
   // Runs the worker binary with `args`; returns the exit code, stderr in `err_`.
   int run(const std::string& args) {
-    const std::string command = std::string(LONGJUMP_BIN_DIR) + "/longjump-worker simulate " +
-                                args + " > " + (dir_ / "stdout").string() + " 2> " +
-                                (dir_ / "stderr").string();
-    const int status = std::system(command.c_str());
+    const int code = run_worker(args, dir_);
     err_ = read(dir_ / "stderr");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  static std::string read(const fs::path& p) {
-    std::ifstream in(p);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    return code;
   }
 
   fs::path dir_;
@@ -46,7 +62,7 @@ class Simulate : public testing::Test {
 TEST_F(Simulate, ZeroActivationWritesOpenSimStorageAndObjectives) {
   const fs::path out = dir_ / "zero";
   ASSERT_EQ(run("--sand none --zero --out " + out.string()), 0) << err_;
-  for (const char* name : {"motion.sto", "activations.sto", "joint_forces.sto"}) {
+  for (const char* name : {"motion.sto", "motion.mot", "activations.sto", "joint_forces.sto"}) {
     const std::string sto = read(out / name);
     std::istringstream lines(sto);
     std::string line;
@@ -145,6 +161,100 @@ TEST_F(Simulate, BadInputIsRefusedBeforeAnythingIsWritten) {
             2);
   EXPECT_NE(err_.find("genome"), std::string::npos) << err_;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// One short landing in the sand (0.85 s: the body has hit the sand at 0.72 s), shared by the tests
+// of the files that OpenSim reads. ctest runs each test in a process of its own, so
+// each runs it once; the binary run by hand runs it once for all.
+class LandingFiles : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(make_temp_dir());
+    std::ofstream(*dir_ / "short.textproto")
+        << "simulation { duration_s: 0.85 control_duration_s: 0.8 }\n";
+    code_ = run_worker("--preset paper-case2 --config " + (*dir_ / "short.textproto").string() +
+                           " --zero --out " + out().string(),
+                       *dir_);
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    dir_ = nullptr;
+  }
+  void SetUp() override { ASSERT_EQ(code_, 0) << read(*dir_ / "stderr"); }
+
+  static fs::path out() { return *dir_ / "out"; }
+  // The config the worker ran, resolved as it resolves it.
+  static longjump::RunConfig config() {
+    return longjump::resolve_config({"paper-case2", (*dir_ / "short.textproto").string(), {}})
+        .effective;
+  }
+
+  static fs::path* dir_;
+  static int code_;
+};
+fs::path* LandingFiles::dir_ = nullptr;
+int LandingFiles::code_ = -1;
+
+// The README's table of motion.mot's columns, in order.
+const std::vector<std::string> kMotColumns = {
+    "time",       "trunk_tx",    "trunk_ty",   "trunk_tilt",  "arm_flex", "elbow_flex",
+    "wrist_flex", "hip_flexion", "knee_angle", "ankle_angle", "mtp_angle"};
+
+TEST_F(LandingFiles, MotionMotHasOpenSimsHeaderAndTheDocumentedColumns) {
+  const auto mot = read_storage(out() / "motion.mot");
+  EXPECT_FALSE(mot.name.empty());
+  EXPECT_EQ(mot.header.at("version"), "1");
+  EXPECT_EQ(mot.header.at("inDegrees"), "yes");
+  EXPECT_EQ(mot.labels, kMotColumns);
+  EXPECT_EQ(mot.header_int("nColumns"), static_cast<long>(mot.labels.size()));
+  EXPECT_EQ(mot.header_int("nRows"), static_cast<long>(mot.rows.size()));
+  EXPECT_GT(mot.rows.size(), 150u);  // every 5 ms over 0.85 s
+  for (std::size_t r = 0; r < mot.rows.size(); ++r)
+    ASSERT_EQ(mot.rows[r].size(), mot.labels.size()) << "data row " << r + 1;
+  const auto time = mot.column("time");
+  for (std::size_t r = 1; r < time.size(); ++r) ASSERT_GT(time[r], time[r - 1]) << "row " << r + 1;
+}
+
+TEST_F(LandingFiles, MotionMotStartsInTheTakeoffPostureOfTheConfig) {
+  // Names and signs against the config, not against our writer: the first row is the take-off
+  // posture, every joint at its takeoff_deg and the trunk at takeoff_root_angle_deg.
+  const auto mot = read_storage(out() / "motion.mot");
+  ASSERT_FALSE(mot.rows.empty());
+  const longjump::RunConfig c = config();
+  EXPECT_NEAR(mot.column("trunk_tilt")[0], c.body().takeoff_root_angle_deg(), 1e-9);
+  const std::vector<std::string> joints = {"shoulder", "elbow", "wrist", "hip",
+                                           "knee",     "ankle", "toe"};
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const auto& joint = c.body().joints(static_cast<int>(j));
+    ASSERT_EQ(joint.name(), joints[j]);
+    EXPECT_NEAR(mot.column(kMotColumns[4 + j])[0], joint.takeoff_deg(), 1e-9) << joints[j];
+  }
+}
+
+TEST_F(LandingFiles, MotionMotAgreesWithMotionSto) {
+  const auto mot = read_storage(out() / "motion.mot");
+  const auto sto = read_storage(out() / "motion.sto");
+  ASSERT_EQ(mot.rows.size(), sto.rows.size());
+  EXPECT_EQ(mot.column("time"), sto.column("time"));
+  // Both print 10 significant digits: equal to that precision (and the .sto's joint angles are
+  // the integrator's, the .mot's the difference of the segment angles, docs/model.md).
+  const auto near = [](const std::vector<double>& a, const std::vector<double>& b, double offset,
+                       const std::string& what) {
+    ASSERT_EQ(a.size(), b.size()) << what;
+    for (std::size_t r = 0; r < a.size(); ++r) {
+      const double printed = 1e-9 * std::max({1.0, std::abs(a[r]), std::abs(b[r])});
+      ASSERT_NEAR(a[r], b[r] + offset, printed) << what << " row " << r;
+    }
+  };
+  const std::vector<std::string> joints = {"shoulder", "elbow", "wrist", "hip",
+                                           "knee",     "ankle", "toe"};
+  for (std::size_t j = 0; j < joints.size(); ++j)
+    near(mot.column(kMotColumns[4 + j]), sto.column(joints[j] + "_joint_angle"), 0, joints[j]);
+  near(mot.column("trunk_tx"), sto.column("upper_body_x"), 0, "trunk_tx");
+  near(mot.column("trunk_ty"), sto.column("upper_body_y"), 0, "trunk_ty");
+  // The .sto has the absolute direction; the .mot's tilt is 0 upright (rest direction 90 deg).
+  near(mot.column("trunk_tilt"), sto.column("upper_body_angle"), -90.0, "trunk_tilt");
 }
 
 }  // namespace
