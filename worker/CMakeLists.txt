@@ -24,6 +24,7 @@ add_library(longjump_worker STATIC
   coordinate_table.cpp
   evaluator.cpp
   evaluation_pool.cpp
+  sand_vtk_writer.cpp
   simulate_command.cpp
   sto_writer.cpp
   worker_service.cpp)

@@ -12,6 +12,7 @@
 #include "common/problem_info.hpp"
 #include "worker/coordinate_table.hpp"
 #include "worker/evaluator.hpp"
+#include "worker/sand_vtk_writer.hpp"
 #include "worker/sim/flight.hpp"
 #include "worker/sim/landing.hpp"
 #include "worker/sto_writer.hpp"
@@ -176,10 +177,15 @@ int run_simulate(const SimulateOptions& options) {
   if (!trace.frames.empty() || !trace.marks.empty()) {
     std::filesystem::create_directories(options.out_dir / "sand");
     char name[64];
+    std::vector<PvdEntry> collection;
     for (std::size_t f = 0; f < trace.frames.size(); ++f) {
       std::snprintf(name, sizeof name, "frame_%05zu.csv", f);
       write_sand_frame(options.out_dir / "sand" / name, trace.frames[f]);
+      std::snprintf(name, sizeof name, "frame_%05zu.vtp", f);
+      write_vtp(options.out_dir / "sand" / name, trace.frames[f]);
+      collection.push_back({trace.frames[f].t_s, std::string("sand/") + name});
     }
+    if (!collection.empty()) write_pvd(options.out_dir / "sand.pvd", collection);
     for (std::size_t m = 0; m < trace.marks.size(); ++m) {
       std::snprintf(name, sizeof name, "mark_%05zu.csv", m);
       write_sand_frame(options.out_dir / "sand" / name, trace.marks[m]);
@@ -214,7 +220,7 @@ int run_simulate(const SimulateOptions& options) {
       "joint_forces.sto, objectives.json%s)\n",
       r.ok ? "OK" : ("FAILED (" + r.error + ")").c_str(), r.time_s, r.x_m, r.distance_m, r.effort,
       static_cast<unsigned long long>(r.steps), wall_s, options.out_dir.c_str(),
-      trace.frames.empty() ? "" : ", sand/");
+      trace.frames.empty() ? "" : ", sand/, sand.pvd");
   std::fflush(stdout);
   if (!r.ok)
     std::fprintf(stderr, "longjump-worker simulate: evaluation FAILED: %s\n", r.error.c_str());

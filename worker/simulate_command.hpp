@@ -1,6 +1,6 @@
 // `longjump-worker simulate`: one evaluation with full traces, written as OpenSim .sto and .mot
-// files, objectives.json and sand frames (docs/design.md §4), for looking at a motion rather than
-// optimising it.
+// files, objectives.json, and sand frames as CSV and as VTK files for ParaView (docs/design.md
+// §4), for looking at a motion rather than optimising it.
 //
 // Must never: change what an evaluation computes (it runs the same simulation as a Task).
 #pragma once

@@ -16,11 +16,14 @@
 
 #include "common/config_files.hpp"
 #include "tests/simulate/storage_reader.hpp"
+#include "tests/simulate/vtk_xml_reader.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using longjump::test::read_pvd;
 using longjump::test::read_storage;
+using longjump::test::read_vtp;
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -164,7 +167,7 @@ TEST_F(Simulate, BadInputIsRefusedBeforeAnythingIsWritten) {
 }
 
 // One short landing in the sand (0.85 s: the body has hit the sand at 0.72 s), shared by the tests
-// of the files that OpenSim reads. ctest runs each test in a process of its own, so
+// of the files that OpenSim and ParaView read. ctest runs each test in a process of its own, so
 // each runs it once; the binary run by hand runs it once for all.
 class LandingFiles : public testing::Test {
  protected:
@@ -188,6 +191,17 @@ class LandingFiles : public testing::Test {
   static longjump::RunConfig config() {
     return longjump::resolve_config({"paper-case2", (*dir_ / "short.textproto").string(), {}})
         .effective;
+  }
+  // The sand/frame_NNNNN.<extension> files, in name (= frame) order.
+  static std::vector<fs::path> frames(const std::string& extension) {
+    std::vector<fs::path> found;
+    for (const auto& e : fs::directory_iterator(out() / "sand")) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("frame_", 0) == 0 && e.path().extension() == extension)
+        found.push_back(e.path());
+    }
+    std::sort(found.begin(), found.end());
+    return found;
   }
 
   static fs::path* dir_;
@@ -255,6 +269,94 @@ TEST_F(LandingFiles, MotionMotAgreesWithMotionSto) {
   near(mot.column("trunk_ty"), sto.column("upper_body_y"), 0, "trunk_ty");
   // The .sto has the absolute direction; the .mot's tilt is 0 upright (rest direction 90 deg).
   near(mot.column("trunk_tilt"), sto.column("upper_body_angle"), -90.0, "trunk_tilt");
+}
+
+TEST_F(LandingFiles, EverySandFrameParsesBackAsVtkPolyDataOfItsDisks) {
+  const auto vtps = frames(".vtp");
+  const auto csvs = frames(".csv");
+  ASSERT_GE(vtps.size(), 3u);
+  ASSERT_EQ(vtps.size(), csvs.size());
+  const longjump::RunConfig c = config();
+  const double min_r = c.sand().min_radius_m(), max_r = c.sand().max_radius_m();
+  for (std::size_t f = 0; f < vtps.size(); ++f) {
+    SCOPED_TRACE(vtps[f].filename().string());
+    const auto vtp = read_vtp(vtps[f]);
+    // The same frame's CSV, an independent writer: x_m,y_m,radius_m,vx_mps,vy_mps per disk.
+    std::istringstream csv(read(csvs[f]));
+    std::string line;
+    std::getline(csv, line);  // # t_s = ...
+    std::getline(csv, line);  // column names
+    std::vector<std::vector<double>> disks;
+    while (std::getline(csv, line)) {
+      std::vector<double> d;
+      std::istringstream fields(line);
+      for (std::string v; std::getline(fields, v, ',');) d.push_back(std::stod(v));
+      disks.push_back(d);
+    }
+    const std::size_t n = disks.size();
+    ASSERT_GT(n, 100u);
+    EXPECT_EQ(vtp.number_of_points, n);
+    ASSERT_EQ(vtp.points.tuples(), n);
+    ASSERT_EQ(vtp.point_data.count("radius"), 1u);
+    ASSERT_EQ(vtp.point_data.count("velocity"), 1u);
+    const auto& radius = vtp.point_data.at("radius");
+    const auto& velocity = vtp.point_data.at("velocity");
+    ASSERT_EQ(radius.components, 1);
+    ASSERT_EQ(radius.tuples(), n);
+    ASSERT_EQ(velocity.components, 3);
+    ASSERT_EQ(velocity.tuples(), n);
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_GE(radius.values[i], min_r) << "disk " << i;
+      ASSERT_LE(radius.values[i], max_r) << "disk " << i;
+      // Disk i of the VTK file is disk i of the CSV (printed to 9 digits there).
+      ASSERT_NEAR(vtp.points.values[3 * i], disks[i][0], 1e-8 * std::abs(disks[i][0])) << i;
+      ASSERT_NEAR(vtp.points.values[3 * i + 1], disks[i][1], 1e-8 + 1e-8 * std::abs(disks[i][1]));
+      ASSERT_NEAR(velocity.values[3 * i], disks[i][3], 1e-8 + 1e-8 * std::abs(disks[i][3])) << i;
+      ASSERT_NEAR(velocity.values[3 * i + 1], disks[i][4], 1e-8 + 1e-8 * std::abs(disks[i][4]));
+      ASSERT_EQ(vtp.points.values[3 * i + 2], 0.0) << "disk " << i;  // the plane z = 0
+      ASSERT_EQ(velocity.values[3 * i + 2], 0.0) << "disk " << i;
+    }
+    // One vertex cell per disk, or ParaView draws nothing: cell i ends at offset i + 1.
+    EXPECT_EQ(vtp.number_of_verts, n);
+    ASSERT_EQ(vtp.verts.count("connectivity"), 1u);
+    ASSERT_EQ(vtp.verts.count("offsets"), 1u);
+    const auto& connectivity = vtp.verts.at("connectivity").values;
+    const auto& offsets = vtp.verts.at("offsets").values;
+    ASSERT_EQ(offsets.size(), n);
+    ASSERT_EQ(connectivity.size(), n);
+    EXPECT_EQ(std::set<double>(connectivity.begin(), connectivity.end()).size(), n);
+    EXPECT_EQ(*std::max_element(connectivity.begin(), connectivity.end()), double(n - 1));
+    EXPECT_EQ(offsets.back(), double(n));
+  }
+}
+
+TEST_F(LandingFiles, SandPvdListsEveryFrameWithItsTimeInOrder) {
+  const auto sets = read_pvd(out() / "sand.pvd");
+  const auto vtps = frames(".vtp");
+  ASSERT_EQ(sets.size(), vtps.size());
+  std::set<fs::path> listed;
+  for (std::size_t f = 0; f < sets.size(); ++f) {
+    SCOPED_TRACE(sets[f].file);
+    EXPECT_TRUE(fs::exists(out() / sets[f].file));
+    listed.insert(fs::weakly_canonical(out() / sets[f].file));
+    if (f > 0) {
+      EXPECT_GT(sets[f].timestep_s, sets[f - 1].timestep_s);
+    }
+    EXPECT_GE(sets[f].timestep_s, 0.0);
+    EXPECT_LE(sets[f].timestep_s, config().simulation().duration_s() + 1e-9);
+  }
+  for (const auto& v : vtps) EXPECT_EQ(listed.count(fs::weakly_canonical(v)), 1u) << v;
+  // Entry f is frame f: its time is the one in that frame's CSV header (# t_s = ..., 6 digits).
+  const auto csvs = frames(".csv");
+  ASSERT_EQ(csvs.size(), sets.size());
+  for (std::size_t f = 0; f < sets.size(); ++f) {
+    std::istringstream csv(read(csvs[f]));
+    std::string hash, name, equals;
+    double t_s = -1;
+    csv >> hash >> name >> equals >> t_s;
+    ASSERT_EQ(name, "t_s") << csvs[f];
+    EXPECT_NEAR(sets[f].timestep_s, t_s, 1e-5) << csvs[f];
+  }
 }
 
 }  // namespace
