@@ -1,9 +1,9 @@
 // Sand snapshots as VTK XML files for ParaView: one PolyData file (.vtp) per frame, a point per
 // disk at its centre (z = 0) with point data `radius` (m) and `velocity` (m/s, 3 components, z =
-// 0) and a vertex cell per point (without cells ParaView draws nothing), and a ParaView data
-// collection (.pvd) that lists the frames with their times, so that ParaView opens the landing as
-// a time series. Formats: VTK's "XML File Formats" (PolyData, ascii DataArrays) and ParaView's PVD
-// collection as its PVDReader (VTK's vtkXMLCollectionReader) reads it.
+// 0) and a vertex cell per point (ParaView's representations draw cells, not bare points), and a
+// ParaView data collection (.pvd) that lists the frames with their times, so that ParaView opens
+// the landing as a time series. Formats: VTK's "XML File Formats" (PolyData, ascii DataArrays) and
+// ParaView's PVD collection as its vtkPVDReader reads it.
 //
 // Written by hand, not with VTK's vtkXMLPolyDataWriter: Debian 12's libvtk9-dev pulls in 249
 // packages and 645 MB (a JDK, MPI, Qt, GDAL, ...) for these few lines of XML (README.md,

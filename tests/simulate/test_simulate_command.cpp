@@ -316,7 +316,7 @@ TEST_F(LandingFiles, EverySandFrameParsesBackAsVtkPolyDataOfItsDisks) {
       ASSERT_EQ(vtp.points.values[3 * i + 2], 0.0) << "disk " << i;  // the plane z = 0
       ASSERT_EQ(velocity.values[3 * i + 2], 0.0) << "disk " << i;
     }
-    // One vertex cell per disk, or ParaView draws nothing: cell i ends at offset i + 1.
+    // One vertex cell per disk (ParaView draws cells): cell i ends at offset i + 1.
     EXPECT_EQ(vtp.number_of_verts, n);
     ASSERT_EQ(vtp.verts.count("connectivity"), 1u);
     ASSERT_EQ(vtp.verts.count("offsets"), 1u);
