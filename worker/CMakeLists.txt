@@ -21,9 +21,11 @@ longjump_target_warnings(longjump_sim)
 
 # The worker service: evaluators, threads, the DEALER loop, and the simulate command's files.
 add_library(longjump_worker STATIC
+  coordinate_table.cpp
   evaluator.cpp
   evaluation_pool.cpp
   landing_figure.cpp
+  sand_vtk_writer.cpp
   simulate_command.cpp
   sto_writer.cpp
   worker_service.cpp)

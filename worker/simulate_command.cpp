@@ -11,8 +11,10 @@
 
 #include "common/genome.hpp"
 #include "common/problem_info.hpp"
+#include "worker/coordinate_table.hpp"
 #include "worker/evaluator.hpp"
 #include "worker/landing_figure.hpp"
+#include "worker/sand_vtk_writer.hpp"
 #include "worker/sim/jump.hpp"
 #include "worker/sto_writer.hpp"
 
@@ -53,7 +55,8 @@ StoTable motion_table(const sim::BodyModel& model, const sim::FlightTrace& trace
   for (const auto& s : model.segments) {
     for (const char* c : {"_x", "_y", "_angle"}) t.labels.push_back(s.name + c);
   }
-  for (const auto& j : model.joints) t.labels.push_back(j.name + "_angle");
+  // `_joint_angle`, not `_angle`: the toe joint's angle would share the toe segment's label.
+  for (const auto& j : model.joints) t.labels.push_back(j.name + "_joint_angle");
   t.labels.insert(t.labels.end(), {"com_x", "com_y"});
   for (std::size_t r = 0; r < trace.time_s.size(); ++r) {
     std::vector<double> row;
@@ -137,14 +140,20 @@ int run_simulate(const SimulateOptions& options) {
   write_sto(options.out_dir / "motion.sto", motion_table(model, trace.body));
   write_sto(options.out_dir / "activations.sto", activation_table(model, trace.body));
   write_sto(options.out_dir / "joint_forces.sto", joint_force_table(model, trace.body));
+  write_sto(options.out_dir / "motion.mot", coordinate_table(model, trace.body));
   std::ofstream(options.out_dir / "landing.svg") << landing_svg(model, trace, r);
   if (!trace.frames.empty() || !trace.marks.empty()) {
     std::filesystem::create_directories(options.out_dir / "sand");
     char name[64];
+    std::vector<PvdEntry> collection;
     for (std::size_t f = 0; f < trace.frames.size(); ++f) {
       std::snprintf(name, sizeof name, "frame_%05zu.csv", f);
       write_sand_frame(options.out_dir / "sand" / name, trace.frames[f]);
+      std::snprintf(name, sizeof name, "frame_%05zu.vtp", f);
+      write_vtp(options.out_dir / "sand" / name, trace.frames[f]);
+      collection.push_back({trace.frames[f].t_s, std::string("sand/") + name});
     }
+    if (!collection.empty()) write_pvd(options.out_dir / "sand.pvd", collection);
     for (std::size_t m = 0; m < trace.marks.size(); ++m) {
       std::snprintf(name, sizeof name, "mark_%05zu.csv", m);
       write_sand_frame(options.out_dir / "sand" / name, trace.marks[m]);
@@ -174,11 +183,11 @@ int run_simulate(const SimulateOptions& options) {
 
   std::printf(
       "%s: first contact at t = %.4f s, x = %.4f m; distance %.4f m; effort %.6g; "
-      "%llu steps in %.3f s\nresults: %s (motion.sto, activations.sto, joint_forces.sto, "
-      "landing.svg, objectives.json%s)\n",
+      "%llu steps in %.3f s\nresults: %s (motion.sto, motion.mot, activations.sto, "
+      "joint_forces.sto, landing.svg, objectives.json%s)\n",
       values.ok() ? "OK" : ("FAILED (" + values.error + ")").c_str(), r.first_contact_time_s,
       r.first_contact_x_m, r.distance_m, r.effort, static_cast<unsigned long long>(r.steps), wall_s,
-      options.out_dir.c_str(), trace.frames.empty() ? "" : ", sand/");
+      options.out_dir.c_str(), trace.frames.empty() ? "" : ", sand/, sand.pvd");
   std::fflush(stdout);
   if (!values.ok())
     std::fprintf(stderr, "longjump-worker simulate: evaluation FAILED: %s\n", values.error.c_str());
