@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <array>
+#include <cmath>
 
 #include "common/envelope.hpp"
 #include "common/genome.hpp"
@@ -19,6 +20,7 @@ SchedulerSettings scheduler_settings(const v1::ServiceConfig& s) {
   settings.liveness = s.heartbeat_liveness();
   settings.task_lease = std::chrono::duration<double>(s.task_lease_s());
   settings.tasks_per_slot = s.tasks_per_slot();
+  settings.quarantine_after = s.quarantine_after();
   return settings;
 }
 
@@ -63,6 +65,41 @@ void MasterService::drop(const std::string& peer, const std::string& why) {
   if (worth_logging(stats_.dropped_frames)) {
     spdlog::warn("dropped frame #{} from peer {}: {}", stats_.dropped_frames,
                  to_hex(peer).substr(0, 32), why);
+  }
+}
+
+// Why the master cannot use a result of the current batch, or empty. A FAILED result's
+// objectives are not read.
+std::string MasterService::unusable(const v1::Result& result) const {
+  if (result.status() != v1::OK && result.status() != v1::FAILED)
+    return "status " + std::to_string(result.status());
+  if (result.status() != v1::OK) return {};
+  if (static_cast<std::size_t>(result.objectives_size()) != batch_objectives_) {
+    return std::to_string(result.objectives_size()) + " objectives, expected " +
+           std::to_string(batch_objectives_);
+  }
+  for (int i = 0; i < result.objectives_size(); ++i) {
+    if (!std::isfinite(result.objectives(i)))
+      return "objective " + std::to_string(i) + " is " + std::to_string(result.objectives(i));
+  }
+  return {};
+}
+
+// Dropped and counted; its task goes to another worker at once (Scheduler::reject), so the batch
+// gets the result a healthy worker computes, and the archive is the undisturbed run's.
+void MasterService::reject_result(const std::string& peer, const v1::Result& result,
+                                  const std::string& why) {
+  const bool quarantined = scheduler_.reject(peer, result.task_id());
+  if (worth_logging(scheduler_.counters().rejected_results)) {
+    spdlog::warn(
+        "unusable Result #{} from worker {} (task {:#x}, attempt {}): {}; dropped, the "
+        "task re-dispatched",
+        scheduler_.counters().rejected_results, scheduler_.worker_id(peer), result.task_id(),
+        result.attempt(), why);
+  }
+  if (quarantined) {
+    spdlog::warn("worker {} quarantined after {} unusable results: it gets no more tasks",
+                 scheduler_.worker_id(peer), service_.quarantine_after());
   }
 }
 
@@ -127,17 +164,16 @@ void MasterService::handle_frame(const std::string& peer, std::string_view bytes
         scheduler_.complete(peer, result.task_id(), result.attempt());  // frees the slot
         return;  // a late duplicate of an earlier batch, or of a task already answered
       }
-      if (result.status() == v1::OK &&
-          static_cast<std::size_t>(result.objectives_size()) != batch_objectives_) {
-        drop(peer, "Result with " + std::to_string(result.objectives_size()) +
-                       " objectives, expected " + std::to_string(batch_objectives_));
+      if (const std::string why = unusable(result); !why.empty()) {
+        reject_result(peer, result, why);
         return;
       }
-      if (result.status() != v1::OK && result.status() != v1::FAILED) {
-        drop(peer, "Result with status " + std::to_string(result.status()));
+      const Completion done = scheduler_.complete(peer, result.task_id(), result.attempt());
+      if (done == Completion::kNotGiven) {
+        reject_result(peer, result, "a task or attempt this worker was not given");
         return;
       }
-      if (!scheduler_.complete(peer, result.task_id(), result.attempt())) return;
+      if (done != Completion::kCompleted) return;
       (*batch_results_)[index->second] = result;
       (*batch_workers_)[index->second] = scheduler_.worker_id(peer);
       ++batch_done_;

@@ -1,5 +1,6 @@
 // The master's side of the wire protocol: a ROUTER socket (with ZMQ_ROUTER_MANDATORY), the worker
-// registry and task leases of Scheduler, config serving by hash, and heartbeats (docs/design.md §5).
+// registry and task leases of Scheduler, config serving by hash, and heartbeats (docs/design.md
+// §5).
 //
 // The run driver hands it a batch of genomes and gets back one Result per genome, in batch order,
 // however many workers came, went or crashed meanwhile. Malformed, oversized, unknown or
@@ -67,6 +68,8 @@ class MasterService {
   void handle_frame(const std::string& peer, std::string_view bytes);
   void send(const std::string& peer, const v1::Envelope& envelope);
   void drop(const std::string& peer, const std::string& why);
+  std::string unusable(const v1::Result& result) const;
+  void reject_result(const std::string& peer, const v1::Result& result, const std::string& why);
   void housekeeping();
 
   zmq::context_t context_;

@@ -135,9 +135,10 @@ class Run {
     const auto& counters = service.scheduler_counters();
     spdlog::info(
         "service: {} frames dropped, {} workers rejected, {} workers joined, {} lost, {} "
-        "tasks re-dispatched, {} late results",
+        "tasks re-dispatched, {} late results, {} unusable results, {} workers quarantined",
         service.stats().dropped_frames, service.stats().rejected_workers, counters.workers_joined,
-        counters.workers_lost, counters.redispatched, counters.late_results);
+        counters.workers_lost, counters.redispatched, counters.late_results,
+        counters.rejected_results, counters.workers_quarantined);
     service.shutdown_workers("run complete");
     if (pool) pool->stop(std::chrono::milliseconds(3000));
     std::printf("done: %u generations, %llu evaluations.\n", config_.generations(),

@@ -8,6 +8,13 @@
 // front of the queue with attempt + 1. The first valid result for an outstanding task completes
 // it, whichever attempt or worker it comes from; later ones are counted and dropped.
 //
+// A result the master cannot use (reject(): a non-finite objective, a wrong objective count, a
+// task or attempt the worker was never given) is dropped: the task goes back to the front of the
+// queue at once, not to be given to that worker again while another can take it, and the worker
+// gets a strike. At `quarantine_after` strikes it is quarantined: still registered and answered,
+// never given a task again. So a broken or hostile worker neither stops the run nor stalls it,
+// and the results are those a healthy worker computes.
+//
 // Must never: do I/O, read the clock itself, or decide anything from arrival order that could
 // reach the results (results are keyed by task id).
 #pragma once
@@ -31,6 +38,7 @@ struct SchedulerSettings {
   unsigned liveness = 3;
   std::chrono::duration<double> task_lease{600.0};
   unsigned tasks_per_slot = 2;
+  unsigned quarantine_after = 3;  // unusable results from one worker
 };
 
 struct Dispatch {
@@ -44,6 +52,15 @@ struct SchedulerCounters {
   std::uint64_t late_results = 0;  // results for tasks already done, or unknown
   std::uint64_t workers_joined = 0;
   std::uint64_t workers_lost = 0;
+  std::uint64_t rejected_results = 0;  // unusable: dropped, their tasks re-dispatched at once
+  std::uint64_t workers_quarantined = 0;
+};
+
+/// What a result's (peer, task, attempt) is to the scheduler.
+enum class Completion {
+  kCompleted,  // it completes an outstanding task: keep it
+  kLate,       // the task is done already, or unknown: drop it
+  kNotGiven,   // the task is outstanding but this peer was never given this attempt: reject it
 };
 
 class Scheduler {
@@ -60,9 +77,12 @@ class Scheduler {
 
   /// Queues a new task (attempt 0 on first dispatch).
   void add_task(std::uint64_t task_id);
-  /// A result arrived. Returns true when it completes an outstanding task (the caller keeps it);
-  /// false when the task is done already or unknown (the caller drops it).
-  bool complete(const PeerId& peer, std::uint64_t task_id, std::uint32_t attempt);
+  /// A result arrived (of a usable form: the caller checks its objectives first).
+  Completion complete(const PeerId& peer, std::uint64_t task_id, std::uint32_t attempt);
+  /// A result from `peer` the caller cannot use: dropped, its task (if the peer holds it) back at
+  /// the front of the queue, the peer struck. Returns true if this strike quarantined it.
+  bool reject(const PeerId& peer, std::uint64_t task_id);
+  bool quarantined(const PeerId& peer) const;
 
   /// Assigns queued tasks to workers with free capacity, least-loaded first, ties by peer id.
   std::vector<Dispatch> dispatch(SteadyTime now);
@@ -91,11 +111,14 @@ class Scheduler {
     SteadyTime last_heard;
     SteadyTime last_heartbeat_sent;
     std::set<std::uint64_t> in_flight;  // task ids
+    unsigned strikes = 0;               // unusable results
   };
   struct Task {
     std::uint32_t next_attempt = 0;
     std::optional<PeerId> peer;  // where it is in flight
     SteadyTime lease_end;
+    std::map<std::uint32_t, PeerId> given;  // attempt -> the peer it was dispatched to
+    std::set<PeerId> avoid;                 // peers whose result for it was unusable
   };
 
   void requeue(std::uint64_t task_id, Task& task);

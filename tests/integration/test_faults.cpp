@@ -8,6 +8,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <thread>
 #include <zmq.hpp>
@@ -284,6 +286,96 @@ TEST_F(Faults, GarbageFramesAreCountedAndDroppedWithoutHarm) {
   EXPECT_NE(err.find("not a protobuf Envelope"), std::string::npos) << err;
   EXPECT_NE(err.find("(expected 1)"), std::string::npos) << err;
   EXPECT_NE(err.find("has not said Hello"), std::string::npos) << err;
+  expect_same_results(expected, out);
+}
+
+// A worker that says Hello and then answers every task it is given with a Result the master
+// cannot use: an OK status with a NaN objective, then with an infinite one, then with the wrong
+// number of objectives, then for an attempt it was not given. Each is dropped and counted, its
+// task goes to the real worker at once (no lease runs out: the lease here is 600 s), the hostile
+// worker is quarantined at its fourth (service.quarantine_after), and the archive is the
+// undisturbed run's.
+TEST_F(Faults, UnusableResultsAreDroppedTheirTasksRedispatchedAndTheirWorkerQuarantined) {
+  RunSpec spec;
+  spec.seed = 43;
+  spec.generations = 12;
+  spec.delay_ms = 20;
+  spec.local_workers = 1;
+  RunSpec reference = spec;
+  reference.delay_ms = 0;
+  const fs::path expected = reference_run("reference", reference);
+  write_file(dir() / "service.textproto", "service { quarantine_after: 4 }\n");
+  spec.extra = {"--config", (dir() / "service.textproto").string()};
+  ASSERT_FALSE(HasFailure());
+
+  const fs::path out = dir() / "run";
+  std::string endpoint;
+  auto master = start_bound_master(spec, out, endpoint);
+  ASSERT_FALSE(HasFailure());
+
+  zmq::context_t context;
+  zmq::socket_t hostile = dealer(context, "it-hostile-worker", endpoint);
+  v1::Envelope hello;
+  hello.mutable_hello()->set_worker_id("it-hostile-worker");
+  hello.mutable_hello()->set_slots(1);
+  hostile.send(zmq::buffer(encode_envelope(hello)), zmq::send_flags::none);
+  unsigned answered = 0;
+  wait_until(
+      [&] {
+        zmq::message_t frame;
+        if (!hostile.recv(frame, zmq::recv_flags::none)) return !master->running();
+        const DecodedEnvelope decoded = decode_envelope(frame.to_string_view());
+        if (!decoded.envelope) return false;
+        if (decoded.envelope->has_heartbeat()) {
+          v1::Envelope beat;
+          beat.mutable_heartbeat();
+          hostile.send(zmq::buffer(encode_envelope(beat)), zmq::send_flags::none);
+          return false;
+        }
+        if (!decoded.envelope->has_task()) return decoded.envelope->has_shutdown();
+        const v1::Task& task = decoded.envelope->task();
+        v1::Envelope reply;
+        auto* result = reply.mutable_result();
+        result->set_task_id(task.task_id());
+        result->set_attempt(task.attempt());
+        result->set_status(v1::OK);
+        switch (answered++ % 4) {
+          case 0:
+            result->add_objectives(std::nan(""));
+            result->add_objectives(1.0);
+            break;
+          case 1:
+            result->add_objectives(0.5);
+            result->add_objectives(std::numeric_limits<double>::infinity());
+            break;
+          case 2:
+            result->add_objectives(0.5);
+            break;
+          default:
+            result->set_attempt(task.attempt() + 7);
+            result->add_objectives(0.5);
+            result->add_objectives(0.5);
+        }
+        hostile.send(zmq::buffer(encode_envelope(reply)), zmq::send_flags::none);
+        return false;
+      },
+      60s, 0ms);
+
+  const ExitStatus status = master->wait(60s);
+  ASSERT_TRUE(status.ok()) << master->describe();
+  const std::string err = master->stderr_text();
+  // Quarantined at the 4th; a 5th task may have been in flight: its answer is not taken.
+  EXPECT_GE(answered, 4u) << "the hostile worker was given fewer than 4 tasks: " << err;
+  EXPECT_EQ(service_counter(err, "unusable results").value_or(0), 4u) << err;
+  EXPECT_EQ(service_counter(err, "workers quarantined").value_or(0), 1u) << err;
+  EXPECT_NE(err.find("worker it-hostile-worker quarantined after 4 unusable results"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("objective 0 is nan"), std::string::npos) << err;
+  EXPECT_NE(err.find("objective 1 is inf"), std::string::npos) << err;
+  EXPECT_NE(err.find("1 objectives, expected 2"), std::string::npos) << err;
+  EXPECT_NE(err.find("a task or attempt this worker was not given"), std::string::npos) << err;
+  EXPECT_GE(service_counter(err, "tasks re-dispatched").value_or(0), 4u) << err;
   expect_same_results(expected, out);
 }
 

@@ -41,9 +41,9 @@ TEST(Scheduler, FirstResultWinsAndDuplicatesAreLate) {
   s.worker_joined("a", "wa", 1, t0);
   s.add_task(7);
   ASSERT_EQ(s.dispatch(t0).size(), 1u);
-  EXPECT_TRUE(s.complete("a", 7, 0));
-  EXPECT_FALSE(s.complete("a", 7, 0));
-  EXPECT_FALSE(s.complete("a", 99, 0));
+  EXPECT_EQ(s.complete("a", 7, 0), Completion::kCompleted);
+  EXPECT_EQ(s.complete("a", 7, 0), Completion::kLate);
+  EXPECT_EQ(s.complete("a", 99, 0), Completion::kLate);
   EXPECT_EQ(s.counters().late_results, 2u);
   EXPECT_EQ(s.outstanding_tasks(), 0u);
 }
@@ -78,8 +78,81 @@ TEST(Scheduler, ExpiredLeaseIsRedispatchedAndEitherResultCompletes) {
   const auto again = s.dispatch(t0 + seconds(11));
   ASSERT_EQ(again.size(), 1u);
   EXPECT_EQ(again[0].attempt, 1u);
-  EXPECT_TRUE(s.complete("a", 5, 0));   // the first attempt's answer arrives first: it wins
-  EXPECT_FALSE(s.complete("a", 5, 1));  // the second is a late duplicate
+  EXPECT_EQ(s.complete("a", 5, 0), Completion::kCompleted);  // the first attempt's answer wins
+  EXPECT_EQ(s.complete("a", 5, 1), Completion::kLate);       // the second is a late duplicate
+}
+
+// A result for an outstanding task from a peer that was not given that attempt (another peer's
+// task, or an attempt never dispatched) does not complete it.
+TEST(Scheduler, AResultForATaskOrAttemptNotGivenIsNotTaken) {
+  Scheduler s(settings());
+  s.worker_joined("a", "wa", 1, t0);
+  s.worker_joined("b", "wb", 1, t0);
+  s.add_task(1);
+  s.add_task(2);
+  const auto sent = s.dispatch(t0);
+  ASSERT_EQ(sent.size(), 2u);
+  const PeerId holder = sent[0].peer, other = sent[1].peer;
+  EXPECT_EQ(s.complete(other, sent[0].task_id, 0), Completion::kNotGiven);
+  EXPECT_EQ(s.complete(holder, sent[0].task_id, 3), Completion::kNotGiven);
+  EXPECT_EQ(s.outstanding_tasks(), 2u);
+  EXPECT_EQ(s.complete(holder, sent[0].task_id, 0), Completion::kCompleted);
+}
+
+// An unusable result: its task goes back to the front of the queue at once and to another
+// worker, though the one that sent it has a free slot first in id order.
+TEST(Scheduler, ARejectedResultsTaskGoesToAnotherWorkerAtOnce) {
+  Scheduler s(settings());
+  s.worker_joined("a", "wa", 1, t0);
+  s.worker_joined("b", "wb", 1, t0);
+  s.add_task(1);
+  const auto first = s.dispatch(t0);
+  ASSERT_EQ(first.size(), 1u);
+  ASSERT_EQ(first[0].peer, "a");  // least loaded, ties by peer id
+  EXPECT_FALSE(s.reject("a", 1));
+  const auto again = s.dispatch(t0);  // no lease has run out
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].task_id, 1u);
+  EXPECT_EQ(again[0].peer, "b");
+  EXPECT_EQ(again[0].attempt, 1u);
+  EXPECT_EQ(s.counters().rejected_results, 1u);
+  EXPECT_EQ(s.complete("b", 1, 1), Completion::kCompleted);
+}
+
+// With no other worker registered, the task goes back to the one that sent the unusable result
+// rather than waiting for a worker that may never come.
+TEST(Scheduler, ARejectedTaskReturnsToItsWorkerWhenItIsTheOnlyOne) {
+  Scheduler s(settings());
+  s.worker_joined("a", "wa", 1, t0);
+  s.add_task(1);
+  ASSERT_EQ(s.dispatch(t0).size(), 1u);
+  s.reject("a", 1);
+  const auto again = s.dispatch(t0);
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].peer, "a");
+}
+
+// At quarantine_after strikes the worker gets nothing more, and its other tasks go elsewhere at
+// once; whatever it sends afterwards is not taken.
+TEST(Scheduler, AWorkerThatKeepsSendingUnusableResultsIsQuarantined) {
+  SchedulerSettings q = settings();
+  q.quarantine_after = 2;
+  q.tasks_per_slot = 4;
+  Scheduler s(q);
+  s.worker_joined("a", "wa", 1, t0);
+  for (std::uint64_t t = 1; t <= 4; ++t) s.add_task(t);
+  ASSERT_EQ(s.dispatch(t0).size(), 4u);  // all four to "a"
+  EXPECT_FALSE(s.reject("a", 1));
+  EXPECT_TRUE(s.reject("a", 2));
+  EXPECT_TRUE(s.quarantined("a"));
+  EXPECT_EQ(s.counters().workers_quarantined, 1u);
+  EXPECT_TRUE(s.dispatch(t0).empty());  // nobody left to take them
+  EXPECT_EQ(s.complete("a", 3, 0), Completion::kLate);
+  s.worker_joined("b", "wb", 1, t0);
+  const auto moved = s.dispatch(t0);
+  ASSERT_EQ(moved.size(), 4u);  // all four, at once, none waiting for a lease
+  for (const auto& d : moved) EXPECT_EQ(d.peer, "b");
+  EXPECT_EQ(s.total_slots(), 1u);  // the quarantined worker's slot does not count
 }
 
 TEST(Scheduler, HeartbeatsDueOncePerInterval) {
