@@ -12,7 +12,7 @@ packages=(
   nlohmann-json3-dev                       # objectives.json, JSON logs
   libeigen3-dev                            # the multibody solver
   libgtest-dev libgmock-dev libbenchmark-dev
-  libxml2-dev                              # tests: parse the VTK files (.vtp, .pvd) back
+  libxml2-dev                              # tests: parse the VTK files and landing.svg back
 )
 
 missing=()
