@@ -71,6 +71,8 @@ void MasterService::drop(const std::string& peer, const std::string& why) {
 // Why the master cannot use a result of the current batch, or empty. A FAILED result's
 // objectives are not read.
 std::string MasterService::unusable(const v1::Result& result) const {
+  if (result.status() == v1::UNAVAILABLE)
+    return "the worker cannot evaluate it: " + result.error().substr(0, 500);
   if (result.status() != v1::OK && result.status() != v1::FAILED)
     return "status " + std::to_string(result.status());
   if (result.status() != v1::OK) return {};
@@ -163,6 +165,10 @@ void MasterService::handle_frame(const std::string& peer, std::string_view bytes
       if (index == batch_index_.end()) {
         scheduler_.complete(peer, result.task_id(), result.attempt());  // frees the slot
         return;  // a late duplicate of an earlier batch, or of a task already answered
+      }
+      if (scheduler_.quarantined(peer)) {  // not trusted, whatever it says: counted late
+        scheduler_.complete(peer, result.task_id(), result.attempt());
+        return;
       }
       if (const std::string why = unusable(result); !why.empty()) {
         reject_result(peer, result, why);

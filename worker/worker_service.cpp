@@ -142,7 +142,8 @@ class WorkerSession {
         throw;
       }
       collect_builds();
-      if (items[1].revents & ZMQ_POLLIN) forward_results(welcomed ? &dealer : nullptr);
+      if ((items[1].revents & ZMQ_POLLIN) || !held_results_.empty())
+        forward_results(welcomed ? &dealer : nullptr);
       if (!(items[0].revents & ZMQ_POLLIN)) continue;
 
       zmq::message_t frame;
@@ -208,6 +209,10 @@ class WorkerSession {
       pool_->submit({known->second, task});
       return;
     }
+    if (const auto refused = unavailable_.find(task.config_hash()); refused != unavailable_.end()) {
+      hold_unavailable(task, refused->second);
+      return;
+    }
     waiting_for_config_[task.config_hash()].push_back(task);
     if (requested_.insert(task.config_hash()).second) {
       v1::Envelope request;
@@ -222,8 +227,8 @@ class WorkerSession {
     try {
       const RunConfig effective = make_effective(reply.config());
       if (config_hash(effective) != hash) {
-        spdlog::error("the master's config does not match its hash {}; its tasks stay unanswered",
-                      hash);
+        refuse(hash, "the config the master sent does not match its hash " + hash +
+                         " here (another build of longjump?)");
         return;
       }
       // Building an evaluator can take seconds (the long jump settles its sand bed): do it off
@@ -232,8 +237,28 @@ class WorkerSession {
         return std::shared_ptr<const Evaluator>(make_evaluator(effective));
       });
     } catch (const ConfigError& e) {
-      spdlog::error("cannot evaluate config {}: {}", hash, e.what());
+      refuse(hash, std::string("this worker cannot evaluate the config: ") + e.what());
     }
+  }
+
+  // The config `hash` cannot be evaluated here: every task of it, waiting or to come, is answered
+  // UNAVAILABLE with the reason, so that the master gives it to another worker at once instead of
+  // waiting for its lease.
+  void refuse(const std::string& hash, const std::string& why) {
+    spdlog::error("config {}: {}; its tasks are answered UNAVAILABLE", hash, why);
+    unavailable_[hash] = why;
+    auto waiting = waiting_for_config_.extract(hash);
+    if (waiting.empty()) return;
+    for (const v1::Task& task : waiting.mapped()) hold_unavailable(task, why);
+  }
+  void hold_unavailable(const v1::Task& task, const std::string& why) {
+    v1::Envelope envelope;
+    v1::Result* result = envelope.mutable_result();
+    result->set_task_id(task.task_id());
+    result->set_attempt(task.attempt());
+    result->set_status(v1::UNAVAILABLE);
+    result->set_error(why);
+    held_results_.push_back(encode_envelope(std::move(envelope)));
   }
 
   // Moves finished evaluator builds into the cache and starts the tasks that waited for them.
@@ -248,13 +273,12 @@ class WorkerSession {
       try {
         evaluator = it->second.get();
       } catch (const std::exception& e) {
-        // Tasks stay unanswered: the master's leases re-dispatch them to workers that can.
-        spdlog::error("cannot evaluate config {}: {}", hash, e.what());
+        refuse(hash, std::string("this worker cannot evaluate the config: ") + e.what());
       }
       it = building_.erase(it);
       requested_.erase(hash);
-      auto waiting = waiting_for_config_.extract(hash);
       if (!evaluator) continue;
+      auto waiting = waiting_for_config_.extract(hash);
       evaluators_[hash] = evaluator;
       if (waiting.empty()) continue;
       for (auto& task : waiting.mapped()) pool_->submit({evaluator, std::move(task)});
@@ -289,6 +313,7 @@ class WorkerSession {
   std::map<std::string, std::future<std::shared_ptr<const Evaluator>>> building_;
   std::set<std::string> requested_;
   std::vector<std::string> held_results_;
+  std::map<std::string, std::string> unavailable_;  // config hash -> why it cannot be evaluated
 };
 
 }  // namespace

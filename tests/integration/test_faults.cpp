@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 #include <thread>
 #include <zmq.hpp>
@@ -291,9 +292,9 @@ TEST_F(Faults, GarbageFramesAreCountedAndDroppedWithoutHarm) {
 
 // A worker that says Hello and then answers every task it is given with a Result the master
 // cannot use: an OK status with a NaN objective, then with an infinite one, then with the wrong
-// number of objectives, then for an attempt it was not given. Each is dropped and counted, its
-// task goes to the real worker at once (no lease runs out: the lease here is 600 s), the hostile
-// worker is quarantined at its fourth (service.quarantine_after), and the archive is the
+// number of objectives, then for an attempt it was not given, then UNAVAILABLE. Each is dropped and
+// counted, its task goes to the real worker at once (no lease runs out: the lease here is 600 s),
+// the hostile worker is quarantined at its fifth (service.quarantine_after), and the archive is the
 // undisturbed run's.
 TEST_F(Faults, UnusableResultsAreDroppedTheirTasksRedispatchedAndTheirWorkerQuarantined) {
   RunSpec spec;
@@ -304,7 +305,7 @@ TEST_F(Faults, UnusableResultsAreDroppedTheirTasksRedispatchedAndTheirWorkerQuar
   RunSpec reference = spec;
   reference.delay_ms = 0;
   const fs::path expected = reference_run("reference", reference);
-  write_file(dir() / "service.textproto", "service { quarantine_after: 4 }\n");
+  write_file(dir() / "service.textproto", "service { quarantine_after: 5 }\n");
   spec.extra = {"--config", (dir() / "service.textproto").string()};
   ASSERT_FALSE(HasFailure());
 
@@ -339,7 +340,7 @@ TEST_F(Faults, UnusableResultsAreDroppedTheirTasksRedispatchedAndTheirWorkerQuar
         result->set_task_id(task.task_id());
         result->set_attempt(task.attempt());
         result->set_status(v1::OK);
-        switch (answered++ % 4) {
+        switch (answered++ % 5) {
           case 0:
             result->add_objectives(std::nan(""));
             result->add_objectives(1.0);
@@ -351,10 +352,14 @@ TEST_F(Faults, UnusableResultsAreDroppedTheirTasksRedispatchedAndTheirWorkerQuar
           case 2:
             result->add_objectives(0.5);
             break;
-          default:
+          case 3:
             result->set_attempt(task.attempt() + 7);
             result->add_objectives(0.5);
             result->add_objectives(0.5);
+            break;
+          default:
+            result->set_status(v1::UNAVAILABLE);
+            result->set_error("no such build here");
         }
         hostile.send(zmq::buffer(encode_envelope(reply)), zmq::send_flags::none);
         return false;
@@ -364,18 +369,20 @@ TEST_F(Faults, UnusableResultsAreDroppedTheirTasksRedispatchedAndTheirWorkerQuar
   const ExitStatus status = master->wait(60s);
   ASSERT_TRUE(status.ok()) << master->describe();
   const std::string err = master->stderr_text();
-  // Quarantined at the 4th; a 5th task may have been in flight: its answer is not taken.
-  EXPECT_GE(answered, 4u) << "the hostile worker was given fewer than 4 tasks: " << err;
-  EXPECT_EQ(service_counter(err, "unusable results").value_or(0), 4u) << err;
+  // Quarantined at the 5th; a 6th task may have been in flight: its answer is not taken.
+  EXPECT_GE(answered, 5u) << "the hostile worker was given fewer than 5 tasks: " << err;
+  EXPECT_EQ(service_counter(err, "unusable results").value_or(0), 5u) << err;
   EXPECT_EQ(service_counter(err, "workers quarantined").value_or(0), 1u) << err;
-  EXPECT_NE(err.find("worker it-hostile-worker quarantined after 4 unusable results"),
+  EXPECT_NE(err.find("worker it-hostile-worker quarantined after 5 unusable results"),
             std::string::npos)
       << err;
   EXPECT_NE(err.find("objective 0 is nan"), std::string::npos) << err;
   EXPECT_NE(err.find("objective 1 is inf"), std::string::npos) << err;
   EXPECT_NE(err.find("1 objectives, expected 2"), std::string::npos) << err;
   EXPECT_NE(err.find("a task or attempt this worker was not given"), std::string::npos) << err;
-  EXPECT_GE(service_counter(err, "tasks re-dispatched").value_or(0), 4u) << err;
+  EXPECT_NE(err.find("the worker cannot evaluate it: no such build here"), std::string::npos)
+      << err;
+  EXPECT_GE(service_counter(err, "tasks re-dispatched").value_or(0), 5u) << err;
   expect_same_results(expected, out);
 }
 
@@ -512,6 +519,52 @@ TEST_F(Faults, WorkerDropsGarbageFromItsMasterAndStillServes) {
     ++logged;
   }
   EXPECT_GE(logged, garbage) << err;
+}
+
+// A config the worker cannot take (here: the config sent under a hash that is not its own, as a
+// master of another build would send) is not a silent stall until the task's lease runs out:
+// every task of it, waiting or to come, is answered UNAVAILABLE at once, with the reason.
+TEST_F(Faults, WorkerAnswersUnavailableForAConfigItCannotTake) {
+  RunConfig layered = load_preset("zdt1");
+  layered.set_population(20);
+  const RunConfig config = make_effective(layered);
+  const std::string hash = config_hash(config);
+  RunConfig other = layered;
+  other.set_population(22);
+  const RunConfig mismatched = make_effective(other);
+  const std::string genome = pack_bits(Bits(problem_info(config).layout.total_bits(), 0));
+
+  zmq::context_t context;
+  FakeMaster master(context);
+  const std::vector<std::string> env = {"LONGJUMP_EXIT_WITH_PARENT=" + std::to_string(::getpid())};
+  auto worker = start(worker_binary(), "worker", {"--connect", master.endpoint()}, env);
+  const auto hello = master.next(15s);
+  ASSERT_TRUE(hello && hello->has_hello()) << worker->describe();
+  v1::Envelope welcome;
+  welcome.mutable_welcome()->set_heartbeat_interval_s(1.0);
+  welcome.mutable_welcome()->set_heartbeat_liveness(3);
+  master.send(welcome);
+  master.send(task_envelope(1, hash, genome));
+  const auto request = master.next(15s);
+  ASSERT_TRUE(request && request->has_config_request()) << worker->describe();
+  v1::Envelope reply;
+  reply.mutable_config_reply()->set_config_hash(hash);
+  *reply.mutable_config_reply()->mutable_config() = mismatched;
+  master.send(reply);
+  master.send(task_envelope(2, hash, genome));  // after the refusal: answered at once too
+
+  std::map<std::uint64_t, v1::Result> results;
+  while (results.size() < 2) {
+    const auto next = master.next(15s);
+    ASSERT_TRUE(next.has_value()) << "no answer: " << worker->describe();
+    if (next->has_result()) results[next->result().task_id()] = next->result();
+  }
+  for (const auto& [id, result] : results) {
+    EXPECT_EQ(result.status(), v1::UNAVAILABLE) << id;
+    EXPECT_EQ(result.attempt(), 1u);
+    EXPECT_NE(result.error().find("does not match its hash"), std::string::npos) << result.error();
+  }
+  EXPECT_TRUE(worker->running()) << worker->describe();
 }
 
 }  // namespace
