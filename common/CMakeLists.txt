@@ -15,6 +15,7 @@ add_library(longjump_common STATIC
   genome.cpp
   logging.cpp
   problem_info.cpp
+  storage_reader.cpp
   ${presets_cpp})
 target_include_directories(longjump_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(longjump_common PUBLIC longjump_proto cppzmq spdlog::spdlog PkgConfig::SODIUM

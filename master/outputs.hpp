@@ -30,6 +30,10 @@ std::string history_csv(const std::vector<v1::HistoryRow>& history);
 /// The text as one CSV field, always in double quotes (a quote inside doubled).
 std::string csv_quoted(std::string_view text);
 
+/// The rows of a CSV text (RFC 4180: fields in double quotes may hold commas, line breaks and
+/// doubled quotes), each split into fields, the header included. The reader of the files above.
+std::vector<std::vector<std::string>> parse_csv(std::string_view csv);
+
 /// failures.csv: generation,task,attempt,worker,reason,genome, one row per FAILED evaluation in
 /// the given order (the driver keeps them by generation, then task); worker and reason quoted,
 /// genome in hex. Just the header if there were none.

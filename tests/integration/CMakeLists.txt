@@ -3,7 +3,7 @@
 # `ctest -L integration -j2` runs them in parallel; every wait inside them is bounded.
 add_library(longjump_integration_support STATIC process.cpp harness.cpp)
 target_include_directories(longjump_integration_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(longjump_integration_support PUBLIC GTest::gtest)
+target_link_libraries(longjump_integration_support PUBLIC GTest::gtest longjump_master)
 target_compile_definitions(longjump_integration_support
   PUBLIC LONGJUMP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 longjump_target_warnings(longjump_integration_support)

@@ -4,6 +4,8 @@
 #include <regex>
 #include <sstream>
 
+#include "master/outputs.hpp"
+
 #ifndef LONGJUMP_BIN_DIR
 #error "LONGJUMP_BIN_DIR must name the directory of longjump-master and longjump-worker"
 #endif
@@ -53,40 +55,7 @@ std::string without_last_column(const std::string& csv) {
 }
 
 std::vector<std::vector<std::string>> parse_csv(const std::string& csv) {
-  std::vector<std::vector<std::string>> rows;
-  std::vector<std::string> row;
-  std::string field;
-  bool quoted = false;
-  for (std::size_t i = 0; i < csv.size(); ++i) {
-    const char c = csv[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < csv.size() && csv[i + 1] == '"') {
-        field += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        field += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      row.push_back(std::move(field));
-      field.clear();
-    } else if (c == '\n') {
-      row.push_back(std::move(field));
-      field.clear();
-      rows.push_back(std::move(row));
-      row.clear();
-    } else {
-      field += c;
-    }
-  }
-  if (!field.empty() || !row.empty()) {
-    row.push_back(std::move(field));
-    rows.push_back(std::move(row));
-  }
-  return rows;
+  return longjump::parse_csv(csv);
 }
 
 std::string without_worker_column(const std::string& failures_csv) {

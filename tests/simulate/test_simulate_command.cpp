@@ -18,14 +18,14 @@
 #include <vector>
 
 #include "common/config_files.hpp"
-#include "tests/simulate/storage_reader.hpp"
+#include "common/storage_reader.hpp"
 #include "tests/simulate/vtk_xml_reader.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using longjump::read_storage;
 using longjump::test::read_pvd;
-using longjump::test::read_storage;
 using longjump::test::read_vtp;
 
 std::string read(const fs::path& p) {

@@ -1,11 +1,11 @@
-#include "tests/simulate/storage_reader.hpp"
+#include "common/storage_reader.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <fstream>
 #include <stdexcept>
 
-namespace longjump::test {
+namespace longjump {
 namespace {
 
 std::vector<std::string> split_tabs(const std::string& line) {
@@ -79,4 +79,4 @@ StorageFile read_storage(const std::filesystem::path& path) {
   return file;
 }
 
-}  // namespace longjump::test
+}  // namespace longjump

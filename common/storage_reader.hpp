@@ -1,7 +1,8 @@
 // A reader of OpenSim storage (.sto) and motion (.mot) files, written from OpenSim's documentation
 // ("Storage (.sto) Files", "Motion (.mot) Files"), not from our writer: a name line, header lines
 // (`key=value` among them: version, nRows, nColumns, inDegrees) up to `endheader`, a line of
-// tab-separated column labels, then tab-separated rows of numbers.
+// tab-separated column labels, then tab-separated rows of numbers. The tests read `simulate`'s
+// files back with it; the report reads a re-simulated solution's traces.
 //
 // Must never: repair a file (a row of the wrong length is kept as it is, for the test to see).
 #pragma once
@@ -11,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace longjump::test {
+namespace longjump {
 
 struct StorageFile {
   std::string name;
@@ -29,4 +30,4 @@ struct StorageFile {
 /// number.
 StorageFile read_storage(const std::filesystem::path& path);
 
-}  // namespace longjump::test
+}  // namespace longjump
