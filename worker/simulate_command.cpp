@@ -142,6 +142,12 @@ int run_simulate(const SimulateOptions& options) {
   write_sto(options.out_dir / "joint_forces.sto", joint_force_table(model, trace.body));
   write_sto(options.out_dir / "motion.mot", coordinate_table(model, trace.body));
   std::ofstream(options.out_dir / "landing.svg") << landing_svg(model, trace, r);
+  // The sequence alone, without the panels of sand by speed (a tenth of the size): what the run's
+  // report inlines, next to its own animation of the sand.
+  LandingFigureOptions sequence_only;
+  sequence_only.max_frames = 0;
+  std::ofstream(options.out_dir / "landing_sequence.svg")
+      << landing_svg(model, trace, r, sequence_only);
   if (!trace.frames.empty() || !trace.marks.empty()) {
     std::filesystem::create_directories(options.out_dir / "sand");
     char name[64];
@@ -184,7 +190,7 @@ int run_simulate(const SimulateOptions& options) {
   std::printf(
       "%s: first contact at t = %.4f s, x = %.4f m; distance %.4f m; effort %.6g; "
       "%llu steps in %.3f s\nresults: %s (motion.sto, motion.mot, activations.sto, "
-      "joint_forces.sto, landing.svg, objectives.json%s)\n",
+      "joint_forces.sto, landing.svg, landing_sequence.svg, objectives.json%s)\n",
       values.ok() ? "OK" : ("FAILED (" + values.error + ")").c_str(), r.first_contact_time_s,
       r.first_contact_x_m, r.distance_m, r.effort, static_cast<unsigned long long>(r.steps), wall_s,
       options.out_dir.c_str(), trace.frames.empty() ? "" : ", sand/, sand.pvd");
