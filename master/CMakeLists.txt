@@ -6,17 +6,28 @@ target_include_directories(longjump_spea2 PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(longjump_spea2 PUBLIC longjump_common)
 longjump_target_warnings(longjump_spea2)
 
-# The master service: scheduler, sockets, local workers, checkpoints, outputs, the run driver.
+# The master service: scheduler, sockets, local workers, checkpoints, outputs, the run driver,
+# and the report (which runs the worker binary to re-simulate; it never links the simulation).
 add_library(longjump_master STATIC
   checkpoint_store.cpp
   failure_tally.cpp
   local_workers.cpp
   master_service.cpp
   outputs.cpp
+  report/animation.cpp
+  report/page.cpp
+  report/page_assets.cpp
+  report/report.cpp
+  report/resimulate.cpp
+  report/run_record.cpp
+  report/selection.cpp
+  report/solution_files.cpp
+  report/svg_chart.cpp
   run_driver.cpp
   scheduler.cpp)
 target_include_directories(longjump_master PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(longjump_master PUBLIC longjump_spea2 longjump_common)
+target_link_libraries(longjump_master PUBLIC longjump_spea2 longjump_common
+  nlohmann_json::nlohmann_json)
 longjump_target_warnings(longjump_master)
 
 add_executable(longjump-master main.cpp)

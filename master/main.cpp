@@ -1,14 +1,17 @@
 // longjump-master: runs an optimisation (docs/design.md §2).
 //   longjump-master [--config FILE] [--preset NAME] [--problem P] [--population N] ... [--out DIR]
-//                   [--resume] [--local-workers N] [--bind ENDPOINT]
+//                   [--resume] [--local-workers N] [--bind ENDPOINT] [--report-every N]
+//   longjump-master report DIR [--jobs N]
 // Flags override the config file, which overrides the preset. Every flag that sets a config field
 // has the field's name. Bad input is refused before anything runs or is written.
 #include <signal.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -21,6 +24,8 @@
 #include "common/logging.hpp"
 #include "common/stop_signal.hpp"
 #include "master/checkpoint_store.hpp"
+#include "master/report/report.hpp"
+#include "master/report/run_record.hpp"
 #include "master/run_driver.hpp"
 #include "worker/evaluator.hpp"
 
@@ -119,9 +124,38 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   app.add_option("--bind", bind,
                  "endpoint to listen on (default tcp://127.0.0.1:* with local workers only)");
+  unsigned report_every = 5;
+  app.add_option("--report-every", report_every,
+                 "rewrite a light report.html (front, hypervolume) every N generations; 0: never")
+      ->capture_default_str();
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off")
       ->capture_default_str();
+  auto* report = app.add_subcommand(
+      "report", "write DIR/report.html, re-simulating the selected solutions into DIR/solutions/");
+  std::string report_dir;
+  unsigned report_jobs = std::max(1u, std::thread::hardware_concurrency());
+  report->add_option("DIR", report_dir, "the run's output directory (its --out)")->required();
+  report->add_option("--jobs", report_jobs, "simulations at a time")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 4096));
   CLI11_PARSE(app, argc, argv);
+
+  if (report->parsed()) {
+    try {
+      longjump::setup_logging("master", log_level);
+      longjump::report::ReportOptions options;
+      options.jobs = report_jobs;
+      const auto summary = longjump::report::write_report(report_dir, options);
+      std::printf("report: %s (%zu solutions re-simulated%s)\n", summary.file.c_str(),
+                  summary.solutions.size(),
+                  summary.mismatches.empty() ? ", each reproducing the archive's objectives"
+                                             : "; some not reproduced: see the warnings");
+      return 0;
+    } catch (const std::exception& e) {
+      std::cerr << "longjump-master report: error: " << e.what() << "\n";
+      return 2;
+    }
+  }
 
   try {
     longjump::setup_logging("master", log_level);
@@ -152,6 +186,7 @@ int main(int argc, char** argv) {
     options.bind_endpoint = bind.empty() ? "tcp://127.0.0.1:*" : bind;
     options.stop = &longjump::install_stop_signals();
     options.worker_log_level = log_level;
+    options.report_every = report_every;
     return longjump::run_optimisation(effective, options);
   } catch (const longjump::ConfigError& e) {
     std::cerr << "longjump-master: error: " << e.what() << "\n";

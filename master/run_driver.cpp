@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include "common/genome.hpp"
 #include "common/problem_info.hpp"
@@ -17,6 +18,8 @@
 #include "master/local_workers.hpp"
 #include "master/master_service.hpp"
 #include "master/outputs.hpp"
+#include "master/report/report.hpp"
+#include "master/report/run_record.hpp"
 #include "master/spea2/hypervolume.hpp"
 #include "master/spea2/spea2.hpp"
 
@@ -138,6 +141,7 @@ class Run {
         "tasks re-dispatched, {} late results",
         service.stats().dropped_frames, service.stats().rejected_workers, counters.workers_joined,
         counters.workers_lost, counters.redispatched, counters.late_results);
+    write_service_facts(service, pool.get());
     service.shutdown_workers("run complete");
     if (pool) pool->stop(std::chrono::milliseconds(3000));
     std::printf("done: %u generations, %llu evaluations.\n", config_.generations(),
@@ -148,6 +152,8 @@ class Run {
                 (options_.out_dir / "history.csv").c_str(),
                 (options_.out_dir / "failures.csv").c_str());
     std::fflush(stdout);
+    // After the workers have gone, so that the re-simulations have the machine's cores.
+    write_report(false);
     return 0;
   }
 
@@ -281,8 +287,43 @@ class Run {
     ++state_.completed;
     store_.write(to_checkpoint(config_, hash_, state_));
     write_outputs(options_.out_dir, info_, state_.archive, state_.history, state_.failures);
+    write_service_facts(service, pool);
+    if (options_.report_every != 0 && state_.completed % options_.report_every == 0 &&
+        state_.completed < config_.generations())
+      write_report(true);
     print_progress(service, to_dispatch.size() + reused, generation_start, elapsed());
     return true;
+  }
+
+  void write_service_facts(const MasterService& service, const LocalWorkerPool* pool) const {
+    report::ServiceFacts facts;
+    facts.local_workers = pool ? static_cast<unsigned>(pool->pids().size()) : 0;
+    facts.workers_connected = service.worker_count();
+    facts.workers_joined = service.scheduler_counters().workers_joined;
+    facts.workers_lost = service.scheduler_counters().workers_lost;
+    facts.tasks_redispatched = service.scheduler_counters().redispatched;
+    report::write_service_facts(options_.out_dir, facts);
+  }
+
+  // A report that cannot be written is logged and the run goes on: it is a view of the results,
+  // which are already on disk.
+  void write_report(bool light) const {
+    report::ReportOptions o;
+    o.light = light;
+    o.jobs = options_.local_workers != 0 ? options_.local_workers
+                                         : std::max(1u, std::thread::hardware_concurrency());
+    try {
+      const auto summary = report::write_report(options_.out_dir, o);
+      if (!light) {
+        std::printf("report: %s%s\n", summary.file.c_str(),
+                    summary.mismatches.empty() ? ""
+                                               : " (some solutions were not reproduced: see the "
+                                                 "warnings above)");
+        std::fflush(stdout);
+      }
+    } catch (const std::exception& e) {
+      spdlog::warn("report.html not written: {}", e.what());
+    }
   }
 
   // Logs a FAILED evaluation of the generation in progress (state_.completed + 1) in full, or

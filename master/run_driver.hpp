@@ -1,15 +1,17 @@
 // The run driver: owns one optimisation run from its effective config to its outputs. It asks
 // SPEA2 for genomes, has MasterService evaluate them, feeds the objectives back, and after every
 // generation writes a checkpoint, archive.csv, history.csv and failures.csv (docs/design.md §4, §7,
-// §8). It logs each FAILED evaluation at warn when its generation completes, in task order (the
-// first few of a reason class in full, then counts: FailureTally), and ends with a summary of the
-// failures by class.
+// §8), service.json (how it was served), and every `report_every` generations a light report.html;
+// a finished run ends with the full report (master/report/report.hpp). It logs each FAILED
+// evaluation at warn when its generation completes, in task order (the first few of a reason class
+// in full, then counts: FailureTally), and ends with a summary of the failures by class.
 //
 // Determinism: generation g draws only from Rng(seed, g); results are placed by batch index, never
 // by arrival order; the evaluation cache and the partial results of an interrupted generation are
 // checkpointed. So the outputs are byte-identical whatever the worker count, crashes or resumes.
 //
-// Must never: simulate, or write anything outside the run's output directory.
+// Must never: simulate (the final report runs the worker binary for that), or write anything
+// outside the run's output directory.
 #pragma once
 
 #include <atomic>
@@ -28,6 +30,9 @@ struct RunOptions {
   std::string worker_log_level = "info";    // passed to local workers
   std::string bind_endpoint;                // where the ROUTER binds
   const std::atomic<bool>* stop = nullptr;  // set by SIGINT / SIGTERM
+  // A light report.html (front and hypervolume) every this many generations; 0: none. The run
+  // writes the full report (re-simulating the selected solutions) when it ends, whatever this is.
+  unsigned report_every = 5;
 };
 
 class RunError : public std::runtime_error {
