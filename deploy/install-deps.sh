@@ -12,7 +12,11 @@ packages=(
   nlohmann-json3-dev                       # objectives.json, JSON logs
   libeigen3-dev                            # the multibody solver
   libgtest-dev libgmock-dev libbenchmark-dev
-  libxml2-dev                              # tests: parse the VTK files (.vtp, .pvd) back
+  libxml2-dev                              # tests: parse the VTK files (.vtp, .pvd) and report.html back
+  libpng-dev                               # tests: read the report's screenshot back
+  # Tests: render report.html in headless Chromium (its DOM after the script ran, a screenshot).
+  # 24 packages, 122 MB to download, 414 MB installed; 43 s to install on the project's machine.
+  chromium
 )
 
 missing=()

@@ -1,12 +1,19 @@
 include(GoogleTest)
 
+# A GoogleTest program whose tests the caller registers (add_test), e.g. to order them as CTest
+# fixtures.
+function(longjump_test_program name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  longjump_target_warnings(${name})
+endfunction()
+
 # A GoogleTest program registered test by test, labelled so that presets can pick suites:
 # `unit` (fast, pure), `integration` (real processes and sockets), `long` (soak, quality, chaos).
 function(longjump_test name)
   cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
-  longjump_target_warnings(${name})
+  longjump_test_program(${name} SOURCES ${ARG_SOURCES} LIBS ${ARG_LIBS})
   gtest_discover_tests(${name} PROPERTIES LABELS ${ARG_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -18,3 +18,28 @@ endforeach()
 longjump_test(test_integration_failures LABEL integration SOURCES test_failures.cpp
   LIBS longjump_integration_support longjump_common nlohmann_json::nlohmann_json)
 add_dependencies(test_integration_failures longjump-master longjump-worker)
+
+# The report (README "The report"): one short real run, the CTest fixture the other two read.
+# Registered by hand, not discovered, so that the fixture's order holds. The page is read back
+# with libxml2 and the screenshot with libpng (deploy/install-deps.sh); Chromium renders it.
+find_package(LibXml2 REQUIRED)
+find_package(PNG REQUIRED)
+longjump_test_program(test_integration_report SOURCES test_report.cpp
+  LIBS longjump_integration_support nlohmann_json::nlohmann_json LibXml2::LibXml2 PNG::PNG)
+set(report_run ${CMAKE_CURRENT_BINARY_DIR}/report-run)
+target_compile_definitions(test_integration_report PRIVATE LONGJUMP_REPORT_RUN_DIR="${report_run}")
+add_dependencies(test_integration_report longjump-master longjump-worker)
+foreach(case ARunWritesALightReportDuringTheRunAndTheFullOneAtItsEnd
+             CommandWritesEveryFigureAndTheSolutionsReproduceTheArchive
+             HeadlessChromiumRendersEveryFigureAndTheScreenshotIsNotBlank)
+  add_test(NAME ReportTest.${case} COMMAND test_integration_report --gtest_filter=ReportTest.${case})
+  set_tests_properties(ReportTest.${case} PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION
+    "\\[  SKIPPED \\]")
+endforeach()
+set_tests_properties(ReportTest.ARunWritesALightReportDuringTheRunAndTheFullOneAtItsEnd
+  PROPERTIES FIXTURES_SETUP report_run)
+# The command rewrites report.html (atomically) and solutions/ while Chromium reads the page:
+# they run one after the other.
+set_tests_properties(ReportTest.CommandWritesEveryFigureAndTheSolutionsReproduceTheArchive
+  ReportTest.HeadlessChromiumRendersEveryFigureAndTheScreenshotIsNotBlank
+  PROPERTIES FIXTURES_REQUIRED report_run RESOURCE_LOCK report_run)
