@@ -146,10 +146,14 @@ int main(int argc, char** argv) {
       longjump::report::ReportOptions options;
       options.jobs = report_jobs;
       const auto summary = longjump::report::write_report(report_dir, options);
-      std::printf("report: %s (%zu solutions re-simulated%s)\n", summary.file.c_str(),
-                  summary.solutions.size(),
-                  summary.mismatches.empty() ? ", each reproducing the archive's objectives"
-                                             : "; some not reproduced: see the warnings");
+      if (summary.solutions.empty()) {
+        std::printf("report: %s (no solution to simulate)\n", summary.file.c_str());
+      } else {
+        std::printf("report: %s (%zu solutions re-simulated%s)\n", summary.file.c_str(),
+                    summary.solutions.size(),
+                    summary.mismatches.empty() ? ", each reproducing the archive's objectives"
+                                               : "; some not reproduced: see the warnings");
+      }
       return 0;
     } catch (const std::exception& e) {
       std::cerr << "longjump-master report: error: " << e.what() << "\n";
