@@ -1,6 +1,6 @@
 // longjump-master: runs an optimisation (docs/design.md §2).
 //   longjump-master [--config FILE] [--preset NAME] [--problem P] [--population N] ... [--out DIR]
-//                   [--resume] [--local-workers N] [--bind ENDPOINT]
+//                   [--resume | --resume-if-present] [--local-workers N] [--bind ENDPOINT]
 // Flags override the config file, which overrides the preset. Every flag that sets a config field
 // has the field's name. Bad input is refused before anything runs or is written.
 #include <signal.h>
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   CLI::App app{"longjump-master: SPEA2 optimisation of the long-jump landing, served to workers"};
   app.require_subcommand(0, 1);
   std::string config_path, preset, out_dir, bind, log_level = "info";
-  bool resume = false;
+  bool resume = false, resume_if_present = false;
   unsigned local_workers = std::max(1u, std::thread::hardware_concurrency());
   ConfigFlags flags;
   app.add_option("--config", config_path, "config file (protobuf text format)");
@@ -113,7 +113,12 @@ int main(int argc, char** argv) {
                  "preset to start from (default: the problem's own, else paper-case1)");
   flags.add_to(app);
   app.add_option("--out", out_dir, "output directory (default: results/<preset>-seed<S>)");
-  app.add_flag("--resume", resume, "continue the run in --out from its newest good checkpoint");
+  auto* resume_flag =
+      app.add_flag("--resume", resume, "continue the run in --out from its newest good checkpoint");
+  // One command for "start or continue" (a container or batch job restarted with the same args).
+  app.add_flag("--resume-if-present", resume_if_present,
+               "--resume if --out holds a run, else start a new one")
+      ->excludes(resume_flag);
   app.add_option("--local-workers", local_workers, "worker processes to spawn on this machine")
       ->capture_default_str()
       ->check(CLI::Range(0, 4096));
@@ -131,6 +136,7 @@ int main(int argc, char** argv) {
       return "results/" + resolved.preset + "-seed" + std::to_string(resolved.effective.seed());
     };
     const std::filesystem::path out = out_dir.empty() ? default_out() : out_dir;
+    if (resume_if_present) resume = longjump::holds_run(out);
     // `--out DIR --resume` alone continues the run as it was configured: its effective config is
     // the base, and any flags given on top must agree with the checkpoint (checked later).
     if (resume && config_path.empty() && std::filesystem::exists(out / "config.textproto")) {

@@ -181,7 +181,7 @@ class Run {
       tally_.take_unshown();
       spdlog::info("resuming from {} ({} of {} generations done)", loaded->path.string(),
                    state_.completed, config_.generations());
-    } else if (!store_.files().empty() || fs::exists(options_.out_dir / "archive.csv")) {
+    } else if (holds_run(options_.out_dir)) {
       throw RunError(options_.out_dir.string() +
                      " already holds a run; pass --resume to continue it, or choose another --out");
     }
@@ -404,6 +404,11 @@ class Run {
 };
 
 }  // namespace
+
+bool holds_run(const std::filesystem::path& out_dir) {
+  return !CheckpointStore(out_dir / "checkpoints", 1).files().empty() ||
+         fs::exists(out_dir / "archive.csv");
+}
 
 int run_optimisation(const RunConfig& effective, const RunOptions& options) {
   Run run(effective, options);

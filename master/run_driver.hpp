@@ -35,6 +35,10 @@ class RunError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// True if out_dir holds a run, begun (a checkpoint) or finished (archive.csv): what a new run
+/// refuses to overwrite, and what --resume-if-present continues.
+bool holds_run(const std::filesystem::path& out_dir);
+
 /// Runs (or resumes) to the last generation, or until *stop, when it checkpoints and returns.
 /// Returns the process exit code. Throws RunError / ConfigError / CheckpointError on bad input,
 /// before anything in out_dir is overwritten.
