@@ -1,23 +1,40 @@
-# longjump master and worker in one image (Debian 12, the packages of deploy/install-deps.sh).
-#   docker build -f docker/Dockerfile -t longjump .
-#   docker run --rm longjump longjump-master --preset quick --out /data/quick
-FROM debian:12 AS build
+# longjump master and worker in one image: built on Debian 12 (bookworm), run on bookworm-slim.
+#   docker build -f docker/Dockerfile -t longjump .            (from the repository root)
+#   docker run --rm -v longjump-data:/data longjump longjump-master --preset quick --out /data/quick
+# The presets (deploy/configs) are compiled into the binaries (cmake/embed_presets.cmake), so
+# `--preset NAME` needs no file in the image. docker/docker-compose.yml runs a master and workers.
+FROM debian:bookworm AS build
 COPY deploy/install-deps.sh /src/deploy/install-deps.sh
-RUN /src/deploy/install-deps.sh
+RUN /src/deploy/install-deps.sh --build-only && rm -rf /var/lib/apt/lists/*
 COPY . /src
 WORKDIR /src
 RUN cmake --preset release -DLONGJUMP_BUILD_TESTS=OFF -DLONGJUMP_BUILD_BENCH=OFF \
- && cmake --build --preset release
+ && cmake --build --preset release \
+ && strip build/bin/longjump-master build/bin/longjump-worker
 
-FROM debian:12-slim
+FROM debian:bookworm-slim
+# The Debian packages of the libraries the binaries link (readelf NEEDED): exactly these, checked
+# against the build by tests/deploy/check_runtime_packages.sh. Their own dependencies come by apt.
+ARG RUNTIME_LIBRARIES="libc6 libgcc-s1 libstdc++6 libfmt9 libprotobuf32 libsodium23 libspdlog1.10 libzmq5"
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-      libprotobuf32 libzmq5 libsodium23 libspdlog1.10 libfmt9 \
+      tini ${RUNTIME_LIBRARIES} \
  && rm -rf /var/lib/apt/lists/*
 COPY --from=build /src/build/bin/longjump-master /src/build/bin/longjump-worker /usr/local/bin/
-RUN useradd --create-home --uid 10001 longjump && mkdir -p /data && chown longjump /data
-USER longjump
+COPY docker/healthcheck.sh /usr/local/bin/longjump-healthcheck
+# A numeric user, so that Kubernetes' runAsNonRoot can verify it without /etc/passwd.
+RUN useradd --no-create-home --uid 10001 --user-group longjump \
+ && mkdir -p /data && chown 10001:10001 /data
+USER 10001:10001
 WORKDIR /data
+VOLUME /data
 EXPOSE 5555
-ENTRYPOINT []
+# tini as PID 1 passes signals on and reaps orphans (the local workers of a master that died); the
+# kernel gives PID 1 no default signal actions, so a signal the binaries do not handle would be
+# silently ignored instead of ending them.
+ENTRYPOINT ["/usr/bin/tini", "--"]
+# Master: its endpoint accepts connections and its output directory is writable. Worker: its
+# master's endpoint accepts connections (a worker that cannot reach it does no work).
+HEALTHCHECK --interval=30s --timeout=5s --start-period=20s --retries=3 \
+  CMD ["/usr/local/bin/longjump-healthcheck"]
 CMD ["longjump-master", "--help"]

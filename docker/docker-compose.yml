@@ -1,18 +1,50 @@
-# One workstation: a master that waits for remote workers, and workers that connect to it.
-#   docker compose -f docker/docker-compose.yml up --scale worker=4
-# Results land in ./results (mounted at /data/results).
+# One machine: a master that waits for workers, and any number of workers that connect to it.
+#   docker compose -f docker/docker-compose.yml up --build --scale worker=4
+#   LONGJUMP_PRESET=zdt1 LONGJUMP_SEED=7 docker compose -f docker/docker-compose.yml up --scale worker=2
+# Results and checkpoints go to the named volume `results`, in /data/results/<preset>-seed<S>.
+# LONGJUMP_PRESET (default quick), LONGJUMP_PROBLEM, LONGJUMP_GENERATIONS and LONGJUMP_SEED (default:
+# the preset's) choose the run, LONGJUMP_SLOTS the evaluations per worker (default 1). Stopping the
+# master (`docker compose stop`, Ctrl-C) checkpoints it; `up` again continues the run
+# (--resume-if-present), and so does a master restarted after a crash.
 services:
   master:
     build: {context: .., dockerfile: docker/Dockerfile}
     image: longjump:latest
-    command: ["longjump-master", "--preset", "quick", "--local-workers", "0",
-              "--bind", "tcp://0.0.0.0:5555", "--out", "/data/results/quick-seed1"]
-    volumes: ["../results:/data/results"]
-    stop_signal: SIGINT        # the master checkpoints and exits 0; `--resume` continues
-    stop_grace_period: 30s
+    # A flag always overrides the preset, so only the variables that are set become flags (a
+    # shell's ${VAR:+...}: compose files have no such form). --out defaults to
+    # /data/results/<preset>-seed<S>, one run per preset and seed.
+    command:
+      - sh
+      - -c
+      - >-
+        exec longjump-master --preset "$$LONGJUMP_PRESET"
+        $${LONGJUMP_PROBLEM:+--problem "$$LONGJUMP_PROBLEM"}
+        $${LONGJUMP_GENERATIONS:+--generations "$$LONGJUMP_GENERATIONS"}
+        $${LONGJUMP_SEED:+--seed "$$LONGJUMP_SEED"}
+        --resume-if-present --local-workers 0 --bind tcp://0.0.0.0:5555
+    environment:
+      LONGJUMP_PRESET: ${LONGJUMP_PRESET:-quick}
+      LONGJUMP_PROBLEM: ${LONGJUMP_PROBLEM:-}
+      LONGJUMP_GENERATIONS: ${LONGJUMP_GENERATIONS:-}
+      LONGJUMP_SEED: ${LONGJUMP_SEED:-}
+    volumes: ["results:/data"]
+    # Within the compose network only: workers reach it as `master`; nothing on the host.
+    expose: ["5555"]
+    stop_signal: SIGTERM
+    # The master checkpoints in well under a second; the margin is for a slow volume.
+    stop_grace_period: 60s
+    # A crash (non-zero exit) restarts it, and it resumes; a finished or stopped run stays down.
+    restart: on-failure
   worker:
     image: longjump:latest
-    command: ["longjump-worker", "--connect", "tcp://master:5555", "--slots", "1"]
+    command:
+      - longjump-worker
+      - --connect=tcp://master:5555
+      - --slots=${LONGJUMP_SLOTS:-1}
     depends_on: [master]
-    restart: on-failure        # a worker rejoins after a crash; the master re-dispatches its tasks
+    # A master that checkpoints tells its workers to exit (0); they come back for the next one.
+    restart: unless-stopped
     stop_signal: SIGTERM       # finishes the running evaluation, then exits
+    stop_grace_period: 60s     # one long-jump evaluation takes about 12 s
+volumes:
+  results:
