@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# One task of longjump.sbatch (run by srun): task 0 is the master, the others are workers.
+#   task.sh [MASTER FLAGS...]   task 0: the master, on LONGJUMP_OUT; other tasks: a worker
+#   task.sh --worker            a worker only (workers.sbatch)
+# The master binds tcp://0.0.0.0:LONGJUMP_PORT and writes `host:port` to LONGJUMP_OUT/endpoint;
+# a worker waits for that file (up to LONGJUMP_WAIT_S, 600 s) and connects to it.
+set -euo pipefail
+: "${LONGJUMP_BIN:?}" "${LONGJUMP_OUT:?}"
+endpoint_file=$LONGJUMP_OUT/endpoint
+port=${LONGJUMP_PORT:-5555}
+
+# Runs "$@" in the background and passes SIGTERM/SIGINT on: this shell is the task Slurm
+# signals, and it must outlive the program to clean up after it.
+run_forwarding() {
+  "$@" &
+  local pid=$! status=0
+  trap 'kill -TERM "$pid" 2>/dev/null || true' TERM INT
+  while :; do
+    wait "$pid" && status=0 || status=$?
+    kill -0 "$pid" 2>/dev/null || break
+  done
+  return "$status"
+}
+
+if [ "${1:-}" != "--worker" ] && [ "${SLURM_PROCID:-0}" -eq 0 ]; then
+  printf '%s:%s\n' "$(hostname)" "$port" >"$endpoint_file.tmp"
+  mv "$endpoint_file.tmp" "$endpoint_file"
+  status=0
+  run_forwarding "$LONGJUMP_BIN/longjump-master" --out "$LONGJUMP_OUT" --resume-if-present \
+    --local-workers 0 --bind "tcp://0.0.0.0:$port" "$@" || status=$?
+  rm -f "$endpoint_file"  # no worker should wait for a master that is gone
+  exit "$status"
+fi
+
+waited=0
+until [ -s "$endpoint_file" ]; do
+  if [ "$waited" -ge "${LONGJUMP_WAIT_S:-600}" ]; then
+    echo "longjump worker: no master endpoint in $endpoint_file after $waited s" >&2
+    exit 1
+  fi
+  sleep 2
+  waited=$((waited + 2))
+done
+run_forwarding "$LONGJUMP_BIN/longjump-worker" --connect "tcp://$(cat "$endpoint_file")" \
+  --slots "${SLURM_CPUS_PER_TASK:-1}"
