@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every build and test dependency of longjump from Debian 12 packages.
 # Runs as root (CI, containers) or through sudo. Idempotent.
+#   deploy/install-deps.sh               build, tests, and the tools that check the deploy files
+#   deploy/install-deps.sh --build-only  what the build needs (docker/Dockerfile's builder)
 set -euo pipefail
 
 packages=(
@@ -14,6 +16,15 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libxml2-dev                              # tests: parse the VTK files and landing.svg back
 )
+# tests/deploy: render docker/docker-compose.yml and deploy/k8s, lint deploy/slurm. About 9 MB
+# to download. kubernetes-client only where no kubectl is on PATH: Debian's is 1.20, which
+# would replace a newer one the user installed.
+deploy_tools=(
+  docker-compose python3-yaml              # `docker-compose config`; PyYAML reads it back
+  shellcheck                               # the Slurm scripts and the image's healthcheck
+)
+command -v kubectl >/dev/null || deploy_tools+=(kubernetes-client)  # `kubectl kustomize`
+[ "${1:-}" = "--build-only" ] || packages+=("${deploy_tools[@]}")
 
 missing=()
 for p in "${packages[@]}"; do

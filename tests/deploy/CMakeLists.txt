@@ -1,0 +1,14 @@
+# The deployment files, checked with the tools users run them with (deploy/install-deps.sh
+# installs them): no Docker engine, Kubernetes cluster or Slurm controller is needed. Label
+# `deploy`, part of the default test preset.
+set(deploy_dir ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME deploy.compose_config COMMAND ${deploy_dir}/check_compose.sh)
+add_test(NAME deploy.k8s_kustomize COMMAND ${deploy_dir}/check_k8s.sh)
+add_test(NAME deploy.shell_scripts COMMAND ${deploy_dir}/check_shell.sh)
+add_test(NAME deploy.runtime_packages
+  COMMAND ${deploy_dir}/check_runtime_packages.sh ${PROJECT_SOURCE_DIR}/docker/Dockerfile
+          $<TARGET_FILE:longjump-master> $<TARGET_FILE:longjump-worker>)
+add_test(NAME deploy.slurm_tasks
+  COMMAND ${deploy_dir}/check_slurm_tasks.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+set_tests_properties(deploy.compose_config deploy.k8s_kustomize deploy.shell_scripts
+  deploy.runtime_packages deploy.slurm_tasks PROPERTIES LABELS deploy TIMEOUT 180)

@@ -1,0 +1,57 @@
+"""Checks the rendered docker/docker-compose.yml (`docker-compose config` on stdin).
+   check_compose.py PRESET PROBLEM GENERATIONS SEED
+The arguments are the environment the config was rendered with ('' for unset): the master's
+command, run through sh with the rendered environment, must pass exactly those set."""
+import re
+import subprocess
+import sys
+
+import yaml
+
+config = yaml.safe_load(sys.stdin)
+preset, problem, generations, seed = sys.argv[1:5]
+errors = []
+
+
+def check(ok, what):
+    if not ok:
+        errors.append(what)
+
+
+services = config["services"]
+check({"master", "worker"} <= services.keys(), "services master and worker")
+for name, service in services.items():
+    # --scale worker=N starts N containers: a fixed name or a host port would collide.
+    check("container_name" not in service, f"{name}: no container_name")
+worker = services["worker"]
+master = services["master"]
+check("ports" not in worker, "worker: no host ports")
+check("tcp://master:5555" in " ".join(worker["command"]), "worker connects to master:5555")
+
+named = set((config.get("volumes") or {}).keys())
+mounts = [v.split(":") for v in master.get("volumes", []) if isinstance(v, str)]
+check(any(m[0] in named and m[1] == "/data" for m in mounts), "master: a named volume at /data")
+
+grace = re.fullmatch(r"(?:(\d+)m)?(?:(\d+)s)?", master.get("stop_grace_period", ""))
+seconds = int(grace.group(1) or 0) * 60 + int(grace.group(2) or 0) if grace else 0
+check(seconds >= 30, f"master: stop_grace_period >= 30 s (is {seconds} s)")
+check(master.get("restart") == "on-failure", "master: restarted on a crash only")
+
+# The command as the container runs it: compose writes a literal $ as $$.
+environment = {k: str(v) for k, v in master.get("environment", {}).items()}
+command = [a.replace("$$", "$") for a in master["command"]]
+check(command[:2] == ["sh", "-c"] and command[2].startswith("exec longjump-master "),
+      "master: sh -c 'exec longjump-master ...'")
+script = command[2].replace("exec longjump-master ", "printf '%s\\n' ", 1)
+argv = subprocess.run(["sh", "-c", script], env=environment, check=True,
+                      capture_output=True, text=True).stdout.split("\n")[:-1]
+expected = ["--preset", preset or "quick"]
+for flag, value in (("--problem", problem), ("--generations", generations), ("--seed", seed)):
+    if value:
+        expected += [flag, value]
+expected += ["--resume-if-present", "--local-workers", "0", "--bind", "tcp://0.0.0.0:5555"]
+check(argv == expected, f"master argv {argv}, expected {expected}")
+
+for e in errors:
+    print("docker-compose.yml: expected " + e, file=sys.stderr)
+sys.exit(1 if errors else 0)

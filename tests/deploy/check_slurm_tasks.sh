@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# deploy/slurm/task.sh without Slurm: a master task and two worker tasks (one started as task 1,
+# one as `--worker`, both before the master, so they wait for its endpoint file) run a small
+# zdt1 run; SIGTERM to the tasks (what the sbatch script's USR1 trap has Slurm send) makes the
+# master checkpoint and remove the endpoint; the same task command again resumes to the end.
+#   check_slurm_tasks.sh BIN_DIR
+set -euo pipefail
+task=$(cd "$(dirname "$0")/../../deploy/slurm" && pwd)/task.sh
+export LONGJUMP_BIN=$1
+tmp=$(mktemp -d)
+trap 'kill $(jobs -p) 2>/dev/null || true; rm -rf "$tmp"' EXIT
+export LONGJUMP_OUT=$tmp/run LONGJUMP_WAIT_S=60
+# A free port: the kernel's choice for an ephemeral bind, released at once.
+LONGJUMP_PORT=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("",0)); print(s.getsockname()[1])')
+export LONGJUMP_PORT
+run=(--preset zdt1 --population 20 --generations 60 --seed 5)
+mkdir -p "$LONGJUMP_OUT"
+
+fail() { echo "check_slurm_tasks: $*"; for f in "$tmp"/*.log; do echo "== $f"; tail -n 20 "$f"; done; exit 1; }
+# Waits up to $1 s for "$2" (a command) to succeed.
+wait_for() { local t=$1; shift; for ((i = 0; i < t * 10; i++)); do "$@" && return 0; sleep 0.1; done; return 1; }
+reached() { grep -Eq '^generation ([5-9]|[1-9][0-9])/' "$tmp/master.log"; }
+
+SLURM_PROCID=1 "$task" >"$tmp/worker1.log" 2>&1 &
+w1=$!
+SLURM_PROCID=0 "$task" --worker >"$tmp/worker2.log" 2>&1 &
+w2=$!
+sleep 1
+SLURM_PROCID=0 "$task" "${run[@]}" --benchmark-delay-ms 5 >"$tmp/master.log" 2>&1 &
+master=$!
+wait_for 5 test -s "$LONGJUMP_OUT/endpoint" || fail "no endpoint file"
+grep -qx "$(hostname):$LONGJUMP_PORT" "$LONGJUMP_OUT/endpoint" || fail "endpoint is not host:port"
+wait_for 60 reached || fail "the master did not reach generation 5"
+kill -TERM "$master" "$w1" "$w2"
+status=0
+wait "$master" || status=$?
+[ "$status" -eq 0 ] || fail "the master task exited $status after SIGTERM"
+grep -q "interrupted after" "$tmp/master.log" || fail "the master did not checkpoint"
+[ ! -e "$LONGJUMP_OUT/endpoint" ] || fail "the endpoint file outlived the master"
+wait "$w1" "$w2" || fail "a worker task failed"
+
+SLURM_PROCID=0 "$task" "${run[@]}" >"$tmp/master.log" 2>&1 &
+master=$!
+SLURM_PROCID=1 "$task" >"$tmp/worker1.log" 2>&1 &
+wait_for 60 test -e "$LONGJUMP_OUT/archive.csv" || fail "the resumed run did not finish"
+wait "$master" || fail "the resumed master failed"
+grep -q "resuming from" "$tmp/master.log" || fail "the second master did not resume"
+grep -q "done: 60 generations" "$tmp/master.log" || fail "the resumed run did not finish"
+echo "slurm tasks: ok"
