@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every build and test dependency of longjump from Debian 12 packages.
 # Runs as root (CI, containers) or through sudo. Idempotent.
+#   deploy/install-deps.sh               build, tests, and the tools that check the deploy files
+#   deploy/install-deps.sh --build-only  what the build needs without its tests (docker/Dockerfile's builder)
 set -euo pipefail
 
 packages=(
@@ -12,12 +14,24 @@ packages=(
   nlohmann-json3-dev                       # objectives.json, JSON logs
   libeigen3-dev                            # the multibody solver
   libgtest-dev libgmock-dev libbenchmark-dev
+)
+# Tests only (not the image's builder, which builds no tests).
+test_tools=(
   libxml2-dev                              # tests: parse the VTK files, landing.svg and report.html back
   libpng-dev                               # tests: read the report's screenshot back
   # Tests: render report.html in headless Chromium (its DOM after the script ran, a screenshot).
   # 24 packages, 122 MB to download, 414 MB installed; 43 s to install on the project's machine.
   chromium
 )
+# tests/deploy: render docker/docker-compose.yml and deploy/k8s, lint deploy/slurm. About 9 MB
+# to download. kubernetes-client only where no kubectl is on PATH: Debian's is 1.20, which
+# would replace a newer one the user installed.
+deploy_tools=(
+  docker-compose python3-yaml              # `docker-compose config`; PyYAML reads it back
+  shellcheck                               # the Slurm scripts and the image's healthcheck
+)
+command -v kubectl >/dev/null || deploy_tools+=(kubernetes-client)  # `kubectl kustomize`
+[ "${1:-}" = "--build-only" ] || packages+=("${test_tools[@]}" "${deploy_tools[@]}")
 
 missing=()
 for p in "${packages[@]}"; do
