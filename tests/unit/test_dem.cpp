@@ -80,6 +80,40 @@ TEST(Dem, ContactLastsTheDampedHalfPeriod) {
               1e-15);
 }
 
+// Walton & Braun's latching spring (J. Rheol. 30, 949, 1986), no dashpot: the pair loads along
+// k_1 to F_max = sqrt(m k_1) v and unloads along k_2 = ratio k_1, which returns F_max^2 / (2 k_2)
+// of the F_max^2 / (2 k_1) it stored, so e = sqrt(k_1 / k_2). Each branch is a quarter period of
+// its own spring, (pi / 2) (sqrt(m / k_1) + sqrt(m / k_2)); the force ends at the plastic overlap
+// delta_0 = delta_max (1 - 1 / ratio), delta_max = v sqrt(m / k_1), which the disk then leaves at
+// e v: the geometric contact lasts delta_0 / (e v) longer.
+TEST(Dem, LatchingSpringReboundsWithTheRootOfItsStiffnessRatio) {
+  for (const double ratio : {4.0, 6.25, 16.0}) {
+    ContactParams p = params(1.0, 0.5);
+    p.unloading_stiffness_ratio = ratio;
+    // contact_duration_s is the unloading spring's, the one the step must resolve.
+    const double t_unload = p.contact_duration_s(kMass);
+    EXPECT_NEAR(t_unload, std::numbers::pi * std::sqrt(kMass / (ratio * 1e4)), 1e-15);
+    const Impact impact = bounce(p, 1.0, t_unload / 50);
+    EXPECT_NEAR(impact.rebound_speed, 1.0 / std::sqrt(ratio), 0.01 / std::sqrt(ratio))
+        << "ratio " << ratio;
+    const double e = 1.0 / std::sqrt(ratio);
+    const double plastic_m = std::sqrt(kMass / 1e4) * (1.0 - 1.0 / ratio);
+    const double t_c =
+        0.5 * std::numbers::pi * (std::sqrt(kMass / 1e4) + std::sqrt(kMass / (ratio * 1e4))) +
+        plastic_m / e;
+    EXPECT_NEAR(impact.contact_time_s, t_c, 0.02 * t_c) << "ratio " << ratio;
+  }
+}
+
+// Without the latch (ratio 1) the law is the elastic one bit for bit: the same bounce.
+TEST(Dem, LatchingSpringOfRatioOneIsTheElasticSpring) {
+  ContactParams latched = params(0.5, 0.5);
+  latched.unloading_stiffness_ratio = 1.0;
+  const ContactParams elastic = params(0.5, 0.5);
+  const double dt = elastic.contact_duration_s(kMass) / 50;
+  EXPECT_EQ(bounce(latched, 1.0, dt).rebound_speed, bounce(elastic, 1.0, dt).rebound_speed);
+}
+
 TEST(Dem, EnergyIsConservedWithoutDampingAndFriction) {
   // Disks in a closed box, no gravity, elastic and frictionless.
   const ContactParams p = params(1.0, 0.0);
@@ -338,6 +372,16 @@ TEST(Dem, BadParametersNameTheField) {
   p = params(0.4, 0.5);
   p.k_n_N_per_m = -1;
   EXPECT_THROW(validate_contact_params(p), std::invalid_argument);
+  p = params(0.4, 0.5);
+  p.unloading_stiffness_ratio = 0.5;  // unloading softer than loading would create energy
+  try {
+    validate_contact_params(p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sand.unloading_stiffness_ratio = 0.5"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(">= 1"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -10,6 +10,12 @@
 // Tangential: the spring xi accumulates the tangential slip velocity; f_t = -k_t xi - c_t u_t
 // with the same damping ratio (c_t = c_n sqrt(k_t / k_n)), and when |f_t| > mu f_n the spring is
 // shortened to the cap (sliding). Without the dashpot the tangential springs of a bed ring.
+// Plastic normal (optional, Walton & Braun 1986, J. Rheol. 30, 949): loading follows k_n; below
+// the contact's largest overlap delta_max the spring follows k_2 = ratio k_n from the plastic
+// overlap delta_0 = delta_max (1 - 1 / ratio), f = max(0, min(k_n delta, k_2 (delta - delta_0))).
+// A free pair without a dashpot separates with e = sqrt(k_n / k_2): the loss does not depend on
+// the rate, as in sand's oedometer cycles (unloading several times stiffer than loading), where a
+// dashpot tuned at a grain's collision frequency hardly damps a bed compressed over milliseconds.
 // Rolling: the elastic-plastic spring-dashpot of Ai, Chen, Rotter & Ooi 2011 (Powder Technol.
 // 206, 269), on the pair's relative rotation: k_r = k_t r*^2, capped at mu_r r* f_n, with the
 // rolling radius r* = r_i r_j / (r_i + r_j). It is objective (a pair turning rigidly together
@@ -31,6 +37,10 @@ struct ContactParams {
   double restitution = 0.4;         // normal coefficient of restitution, (0, 1]
   double friction = 0.5;            // Coulomb coefficient mu
   double rolling_friction = 0.35;   // mu_r, dimensionless (times r* gives a lever arm)
+  // Walton & Braun 1986: the normal spring unloads this many times stiffer than it loads (1: an
+  // elastic spring). A free pair then separates with sqrt(1 / ratio) of its approach speed from
+  // the spring alone, before the dashpot's loss.
+  double unloading_stiffness_ratio = 1.0;
 
   /// zeta of the normal dashpot for this restitution.
   double damping_ratio() const {
@@ -41,9 +51,10 @@ struct ContactParams {
   double damping_N_s_per_m(double reduced_mass_kg) const {
     return 2.0 * damping_ratio() * std::sqrt(reduced_mass_kg * k_n_N_per_m);
   }
-  /// Contact duration of a free pair of reduced mass m*.
+  /// Contact duration of a free pair of reduced mass m*, for the stiffest branch of the spring
+  /// (the unloading one): what the time step must resolve.
   double contact_duration_s(double reduced_mass_kg) const {
-    const double omega0 = std::sqrt(k_n_N_per_m / reduced_mass_kg);
+    const double omega0 = std::sqrt(unloading_stiffness_ratio * k_n_N_per_m / reduced_mass_kg);
     const double zeta = damping_ratio();
     return std::numbers::pi / (omega0 * std::sqrt(1.0 - zeta * zeta));
   }

@@ -78,7 +78,14 @@ inline ContactForce contact_force(const ContactParams& p, double zeta, double sq
   // One square root serves both dashpots: c_t = c_n sqrt(k_t / k_n), the same damping ratio.
   const double sqrt_m_k_n = std::sqrt(m_star * p.k_n_N_per_m);
   const double c_n = 2.0 * zeta * sqrt_m_k_n;
-  const double f_n = p.k_n_N_per_m * overlap + c_n * u_n;
+  double spring = p.k_n_N_per_m * overlap;
+  if (p.unloading_stiffness_ratio != 1.0) {  // Walton & Braun's latching spring (contact_law.hpp)
+    c.peak_overlap_m = std::max(c.peak_overlap_m, overlap);
+    const double plastic = c.peak_overlap_m * (1.0 - 1.0 / p.unloading_stiffness_ratio);
+    const double unloading = p.unloading_stiffness_ratio * p.k_n_N_per_m * (overlap - plastic);
+    spring = std::max(0.0, std::min(spring, unloading));
+  }
+  const double f_n = spring + c_n * u_n;
   const double k_t = p.k_t_over_k_n * p.k_n_N_per_m;
   double& xi = c.tangential_spring_m;
   xi += u_t * dt;
@@ -137,6 +144,8 @@ void validate_contact_params(const ContactParams& p) {
         "a finite number >= 0");
   check(p.rolling_friction >= 0 && std::isfinite(p.rolling_friction), "sand.rolling_friction",
         p.rolling_friction, "a finite number >= 0");
+  check(p.unloading_stiffness_ratio >= 1 && std::isfinite(p.unloading_stiffness_ratio),
+        "sand.unloading_stiffness_ratio", p.unloading_stiffness_ratio, "a finite number >= 1");
 }
 
 void Particles::add(double x_m, double y_m, double radius_m, double mass_kg) {
@@ -322,6 +331,7 @@ void DemWorld::find_contacts() {
         previous_[history].j == j) {
       c.tangential_spring_m = previous_[history].tangential_spring_m;
       c.rolling_rad = previous_[history].rolling_rad;
+      c.peak_overlap_m = previous_[history].peak_overlap_m;
     }
     contacts_.push_back(c);
   };
@@ -530,7 +540,15 @@ double DemWorld::elastic_energy_J() const {
       if (wall_gap(walls_[c.j - n], p_.x[c.i], p_.y[c.i], p_.radius[c.i], dist, dir_x, dir_y))
         overlap = p_.radius[c.i] - dist;
     }
-    if (overlap > 0) e += 0.5 * params_.k_n_N_per_m * overlap * overlap;
+    if (overlap > 0 && params_.unloading_stiffness_ratio == 1.0) {
+      e += 0.5 * params_.k_n_N_per_m * overlap * overlap;
+    } else if (overlap > 0) {  // what unloading returns: f^2 / (2 k_2) of the latching spring
+      const double k_2 = params_.unloading_stiffness_ratio * params_.k_n_N_per_m;
+      const double plastic = c.peak_overlap_m * (1.0 - 1.0 / params_.unloading_stiffness_ratio);
+      const double f =
+          std::max(0.0, std::min(params_.k_n_N_per_m * overlap, k_2 * (overlap - plastic)));
+      e += 0.5 * f * f / k_2;
+    }
     e += 0.5 * k_t * c.tangential_spring_m * c.tangential_spring_m;
     const double r = rolling_radius(p_.radius[c.i], c.j < n ? p_.radius[c.j] : 0.0);
     e += 0.5 * k_t * r * r * c.rolling_rad * c.rolling_rad;

@@ -64,6 +64,7 @@ struct Contact {
   std::uint32_t j = 0;
   double tangential_spring_m = 0;  // xi: accumulated tangential displacement
   double rolling_rad = 0;          // the pair's relative rotation while in contact (capped)
+  double peak_overlap_m = 0;       // the largest overlap so far (the plastic normal law's memory)
 };
 
 /// Where a step's time goes, accumulated when profiling is on (wall seconds; never in results).

@@ -80,7 +80,14 @@ SettledBed settle_bed(const BedSpec& spec) {
     }
   }
   const std::vector<Wall> box = {{0, -spec.depth_m, 0, 1}, {0, 0, 1, 0}, {spec.length_m, 0, -1, 0}};
-  ContactParams pouring = spec.contact;
+  // A world built from the block starts each contact on its loading branch (no memory of a
+  // largest overlap), so the block must rest under those springs. With a latching spring (Walton
+  // & Braun) the bed is therefore poured and relaxed with the elastic loading spring: latched,
+  // each phase would keep the larger overlaps of the one before as plastic ones, and every world
+  // made from the block would find them pushing at its first step.
+  ContactParams loading = spec.contact;
+  loading.unloading_stiffness_ratio = 1.0;
+  ContactParams pouring = loading;
   pouring.friction = spec.pour_friction;
   pouring.k_n_N_per_m *= spec.pour_stiffness_scale;
   DemWorld world(pouring, spec.gravity_mps2, box, std::move(p));
@@ -92,7 +99,7 @@ SettledBed settle_bed(const BedSpec& spec) {
          spec.settle_speed_mps, bed);
   const bool poured = bed.settled;
   // At the real stiffness the bed relaxes a little (its overlaps shrink) before it is cut.
-  DemWorld stiff(spec.contact, spec.gravity_mps2, box, world.particles());
+  DemWorld stiff(loading, spec.gravity_mps2, box, world.particles());
   settle(stiff, dt, spec.final_settle_time_s, spec.settle_speed_mps, bed);
 
   // Cut level with the surface and let the top layer settle again without the weight above.
@@ -102,7 +109,7 @@ SettledBed settle_bed(const BedSpec& spec) {
     if (settled.y[i] + settled.radius[i] <= 0)
       kept.add(settled.x[i], settled.y[i], settled.radius[i], settled.mass[i]);
   }
-  DemWorld cut(spec.contact, spec.gravity_mps2, box, std::move(kept));
+  DemWorld cut(loading, spec.gravity_mps2, box, std::move(kept));
   settle(cut, dt, spec.final_settle_time_s, spec.settle_speed_mps, bed);
   bed.settled = bed.settled && poured;
   bed.particles = cut.particles();
