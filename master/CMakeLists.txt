@@ -57,6 +57,7 @@ add_library(longjump_master STATIC
   report/solution_files.cpp
   report/svg_chart.cpp
   run_driver.cpp
+  run_state.cpp
   zap_handler.cpp)
 target_include_directories(longjump_master PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(longjump_master PUBLIC longjump_master_core longjump_spea2 longjump_common

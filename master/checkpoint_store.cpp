@@ -22,12 +22,28 @@ constexpr std::size_t kHeaderBytes = 8 + 8 + 32;
 constexpr std::string_view kPrefix = "gen-";
 constexpr std::string_view kSuffix = ".ckpt";
 
-std::array<unsigned char, 32> digest_of(std::string_view payload) {
+// BLAKE2b-256 of the concatenated parts.
+std::array<unsigned char, 32> digest_of(std::span<const std::string_view> parts) {
   std::array<unsigned char, 32> digest{};
-  crypto_generichash(digest.data(), digest.size(),
-                     reinterpret_cast<const unsigned char*>(payload.data()), payload.size(),
-                     nullptr, 0);
+  crypto_generichash_state state;
+  crypto_generichash_init(&state, nullptr, 0, digest.size());
+  for (const std::string_view part : parts) {
+    crypto_generichash_update(&state, reinterpret_cast<const unsigned char*>(part.data()),
+                              part.size());
+  }
+  crypto_generichash_final(&state, digest.data(), digest.size());
   return digest;
+}
+
+// The magic, the payload's length and its checksum: what precedes the payload in the file.
+std::string frame_header(std::span<const std::string_view> payload_parts) {
+  std::string bytes(kMagic);
+  std::uint64_t length = 0;
+  for (const std::string_view part : payload_parts) length += part.size();
+  for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<char>((length >> (8 * i)) & 0xFF));
+  const auto digest = digest_of(payload_parts);
+  bytes.append(reinterpret_cast<const char*>(digest.data()), digest.size());
+  return bytes;
 }
 
 [[noreturn]] void fail_errno(const std::string& what, const std::filesystem::path& path) {
@@ -62,11 +78,7 @@ std::string encode_checkpoint(const v1::Checkpoint& checkpoint) {
 }
 
 std::string frame_checkpoint_payload(std::string_view payload) {
-  std::string bytes(kMagic);
-  std::uint64_t length = payload.size();
-  for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<char>((length >> (8 * i)) & 0xFF));
-  const auto digest = digest_of(payload);
-  bytes.append(reinterpret_cast<const char*>(digest.data()), digest.size());
+  std::string bytes = frame_header(std::span<const std::string_view>(&payload, 1));
   bytes += payload;
   return bytes;
 }
@@ -97,7 +109,7 @@ v1::Checkpoint decode_checkpoint(std::string_view bytes) {
     throw CheckpointError("length mismatch: header says " + std::to_string(length) +
                           " payload bytes, file has " + std::to_string(payload.size()));
   }
-  const auto digest = digest_of(payload);
+  const auto digest = digest_of(std::span<const std::string_view>(&payload, 1));
   if (std::memcmp(digest.data(), bytes.data() + 16, digest.size()) != 0) {
     throw CheckpointError("checksum mismatch: the file is corrupt");
   }
@@ -117,6 +129,11 @@ v1::Checkpoint decode_checkpoint(std::string_view bytes) {
 }
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes) {
+  write_file_atomically(path, std::span<const std::string_view>(&bytes, 1));
+}
+
+void write_file_atomically(const std::filesystem::path& path,
+                           std::span<const std::string_view> parts) {
   const auto dir = path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
   const auto tmp = dir / ("." + path.filename().string() + ".tmp");
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -130,14 +147,16 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view b
     errno = saved;
     fail_errno(what, tmp);
   };
-  std::size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      give_up("cannot write");
+  for (const std::string_view bytes : parts) {
+    std::size_t written = 0;
+    while (written < bytes.size()) {
+      const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        give_up("cannot write");
+      }
+      written += static_cast<std::size_t>(n);
     }
-    written += static_cast<std::size_t>(n);
   }
   if (::fsync(fd) != 0) give_up("cannot fsync");
   ::close(fd);
@@ -169,9 +188,19 @@ std::vector<std::filesystem::path> CheckpointStore::files() const {
 }
 
 void CheckpointStore::write(const v1::Checkpoint& checkpoint) {
+  std::string payload;
+  if (!checkpoint.SerializeToString(&payload)) throw CheckpointError("cannot serialise checkpoint");
+  const std::string_view part = payload;
+  write(checkpoint.completed_generations(), std::span<const std::string_view>(&part, 1));
+}
+
+void CheckpointStore::write(unsigned completed_generations,
+                            std::span<const std::string_view> payload_parts) {
   std::filesystem::create_directories(directory_);
-  write_file_atomically(directory_ / generation_file_name(checkpoint.completed_generations()),
-                        encode_checkpoint(checkpoint));
+  const std::string header = frame_header(payload_parts);
+  std::vector<std::string_view> parts{header};
+  parts.insert(parts.end(), payload_parts.begin(), payload_parts.end());
+  write_file_atomically(directory_ / generation_file_name(completed_generations), parts);
   const auto all = files();
   for (std::size_t i = keep_; i < all.size(); ++i) {
     std::error_code ec;

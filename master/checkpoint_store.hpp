@@ -15,6 +15,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -37,6 +38,9 @@ v1::Checkpoint decode_checkpoint(std::string_view bytes);
 
 /// Writes `bytes` to `path` atomically: a crash leaves either the old file or the new one.
 void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
+/// The same for the concatenation of `parts`.
+void write_file_atomically(const std::filesystem::path& path,
+                           std::span<const std::string_view> parts);
 
 struct LoadedCheckpoint {
   v1::Checkpoint checkpoint;
@@ -51,6 +55,9 @@ class CheckpointStore {
   /// Writes the checkpoint of `checkpoint.completed_generations()`, replacing one of the same
   /// generation, then removes all but the newest `keep` files.
   void write(const v1::Checkpoint& checkpoint);
+  /// The same, from the serialised Checkpoint of that generation given as parts to be joined
+  /// (run_state.hpp's checkpoint_payload: the run's cache is written from its own bytes).
+  void write(unsigned completed_generations, std::span<const std::string_view> payload_parts);
 
   /// The newest checkpoint that decodes. nullopt if there are no checkpoint files at all; throws
   /// CheckpointError (listing every file and why it failed) if there are files but none is good.

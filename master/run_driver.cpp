@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <iterator>
@@ -29,6 +30,7 @@
 #include "master/outputs.hpp"
 #include "master/report/report.hpp"
 #include "master/report/run_record.hpp"
+#include "master/run_state.hpp"
 #include "master/spea2/hypervolume.hpp"
 #include "master/spea2/spea2.hpp"
 
@@ -68,40 +70,6 @@ v1::Evaluation evaluation_of(const std::string& genome, const v1::Result& result
   e.mutable_evaluated_by()->set_attempt(result.attempt());
   e.mutable_evaluated_by()->set_worker(worker);
   return e;
-}
-
-// Everything a run carries from one generation to the next; exactly what a checkpoint holds.
-struct RunState {
-  unsigned completed = 0;
-  std::vector<v1::Evaluation> archive;
-  std::vector<v1::HistoryRow> history;
-  std::map<std::string, v1::Evaluation> cache;        // genome -> evaluation
-  std::map<std::string, v1::Evaluation> in_progress;  // results of an interrupted generation
-  std::vector<v1::Failure> failures;                  // by generation, then task
-};
-
-v1::Checkpoint to_checkpoint(const RunConfig& config, const std::string& hash, const RunState& s) {
-  v1::Checkpoint c;
-  *c.mutable_config() = config;
-  c.set_config_hash(hash);
-  c.set_completed_generations(s.completed);
-  for (const auto& e : s.archive) *c.add_archive() = e;
-  for (const auto& h : s.history) *c.add_history() = h;
-  for (const auto& [_, e] : s.cache) *c.add_cache() = e;
-  for (const auto& [_, e] : s.in_progress) *c.add_in_progress() = e;
-  for (const auto& f : s.failures) *c.add_failures() = f;
-  return c;
-}
-
-RunState from_checkpoint(const v1::Checkpoint& c) {
-  RunState s;
-  s.completed = c.completed_generations();
-  s.archive.assign(c.archive().begin(), c.archive().end());
-  s.history.assign(c.history().begin(), c.history().end());
-  for (const auto& e : c.cache()) s.cache[e.genome()] = e;
-  for (const auto& e : c.in_progress()) s.in_progress[e.genome()] = e;
-  s.failures.assign(c.failures().begin(), c.failures().end());
-  return s;
 }
 
 class Run {
@@ -296,8 +264,8 @@ class Run {
     std::uint64_t hits = 0;
     std::uint64_t reused = 0;
     for (std::size_t i = 0; i < genomes.size(); ++i) {
-      if (const auto c = state_.cache.find(genomes[i]); c != state_.cache.end()) {
-        evaluated[i] = c->second;
+      if (const v1::Evaluation* c = state_.cache.find(genomes[i])) {
+        evaluated[i] = *c;
         ++hits;
       } else if (first_index.count(genomes[i]) != 0) {
         ++hits;  // a duplicate within this generation; filled in below
@@ -353,14 +321,14 @@ class Run {
     // not a new one), recorded in task order whatever order the results came in.
     std::vector<std::size_t> new_indices;
     for (const auto& [genome, index] : first_index) {
-      if (state_.cache.count(genome) == 0) new_indices.push_back(index);
+      if (!state_.cache.contains(genome)) new_indices.push_back(index);
     }
     std::sort(new_indices.begin(), new_indices.end());
     for (const std::size_t index : new_indices) {
       v1::Evaluation& e = *evaluated[index];
       if (!e.valid()) record_failure(static_cast<std::uint32_t>(index), e);
       e.clear_evaluated_by();  // who ran it is not part of the result
-      state_.cache[e.genome()] = e;
+      state_.cache.insert(e);
     }
     const std::uint64_t new_failures = state_.failures.size() - failures_before;
     log_unshown_failures();
@@ -389,7 +357,9 @@ class Run {
   // fixed; the error says so.
   void save_checkpoint() {
     try {
-      store_.write(to_checkpoint(config_, hash_, state_));
+      const CheckpointPayload payload = checkpoint_payload(config_, hash_, state_);
+      const std::array<std::string_view, 3> parts = {payload.head, payload.cache, payload.tail};
+      store_.write(state_.completed, parts);
     } catch (const std::exception& e) {
       const auto kept = store_.files();
       throw RunError(fmt::format(
@@ -447,6 +417,7 @@ class Run {
   void write_report(bool light) const {
     report::ReportOptions o;
     o.light = light;
+    if (light) o.known_checkpoint_hash = hash_;  // save_generation has just written it
     o.jobs = options_.local_workers != 0 ? options_.local_workers
                                          : std::max(1u, std::thread::hardware_concurrency());
     try {
@@ -548,8 +519,8 @@ class Run {
     std::set<std::string> recent;
     for (const auto& e : state_.archive) recent.insert(e.genome());
     for (const auto& e : evaluated) recent.insert(e->genome());
-    std::erase_if(state_.cache, [&](const auto& entry) { return recent.count(entry.first) == 0; });
-    while (state_.cache.size() > limit) state_.cache.erase(std::prev(state_.cache.end()));
+    state_.cache.erase_if([&](const std::string& genome) { return recent.count(genome) == 0; });
+    while (state_.cache.size() > limit) state_.cache.erase_last();
     spdlog::debug("evaluation cache trimmed to {} entries (max_cached_evaluations = {})",
                   state_.cache.size(), limit);
   }

@@ -79,7 +79,7 @@ void resimulate(const RunRecord& run, const ReportOptions& options,
 }  // namespace
 
 ReportSummary write_report(const fs::path& dir, const ReportOptions& options) {
-  const RunRecord run = read_run(dir);
+  const RunRecord run = read_run(dir, options.known_checkpoint_hash);
   PageInput input;
   input.run = &run;
   input.light = options.light;

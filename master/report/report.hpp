@@ -14,6 +14,11 @@ struct ReportOptions {
   bool light = false;
   std::filesystem::path worker_binary;  // empty: longjump-worker next to this executable
   unsigned jobs = 1;                    // simulations at a time
+  // The config hash of DIR's newest checkpoint, when the caller has just written it (the master's
+  // light reports during a run): if it is config.textproto's, the checkpoint is not read again.
+  // A run's checkpoint holds its whole evaluation cache, and reading it back every few
+  // generations cost the master more than dispatching (bench/RESULTS.md, "Dispatch").
+  std::string known_checkpoint_hash;
 };
 
 struct ReportSummary {

@@ -119,7 +119,7 @@ bool ArchiveRow::valid() const {
   return !objectives.empty();
 }
 
-RunRecord read_run(const fs::path& dir) {
+RunRecord read_run(const fs::path& dir, const std::string& known_checkpoint_hash) {
   if (!fs::exists(dir / "config.textproto") || !fs::exists(dir / "archive.csv")) {
     throw ReportError(dir.string() +
                       " holds no run (no config.textproto and archive.csv; a run writes them "
@@ -153,23 +153,28 @@ RunRecord read_run(const fs::path& dir) {
   run.failure_count = tally.total();
   run.failures_by_class = tally.totals();
 
-  try {
-    if (const auto loaded = CheckpointStore(dir / "checkpoints", 1).load_newest()) {
-      run.checkpoint_hash = loaded->checkpoint.config_hash();
-      if (run.checkpoint_hash != run.config_hash) {
-        const std::string differences = result_differences(loaded->checkpoint.config(), run.config);
-        run.checkpoint_results_differ = !differences.empty();
-        if (run.checkpoint_results_differ) {
-          run.warnings.push_back("the newest checkpoint was run under config hash " +
-                                 run.checkpoint_hash + ", not config.textproto's, and differs in " +
-                                 differences);
+  if (!known_checkpoint_hash.empty() && known_checkpoint_hash == run.config_hash) {
+    run.checkpoint_hash = known_checkpoint_hash;
+  } else {
+    try {
+      if (const auto loaded = CheckpointStore(dir / "checkpoints", 1).load_newest()) {
+        run.checkpoint_hash = loaded->checkpoint.config_hash();
+        if (run.checkpoint_hash != run.config_hash) {
+          const std::string differences =
+              result_differences(loaded->checkpoint.config(), run.config);
+          run.checkpoint_results_differ = !differences.empty();
+          if (run.checkpoint_results_differ) {
+            run.warnings.push_back("the newest checkpoint was run under config hash " +
+                                   run.checkpoint_hash +
+                                   ", not config.textproto's, and differs in " + differences);
+          }
         }
+      } else {
+        run.warnings.push_back("no checkpoint in " + (dir / "checkpoints").string());
       }
-    } else {
-      run.warnings.push_back("no checkpoint in " + (dir / "checkpoints").string());
+    } catch (const CheckpointError& e) {
+      run.warnings.push_back(std::string("checkpoints: ") + e.what());
     }
-  } catch (const CheckpointError& e) {
-    run.warnings.push_back(std::string("checkpoints: ") + e.what());
   }
 
   if (fs::exists(dir / "service.json")) {

@@ -68,7 +68,9 @@ std::string read_text(const std::filesystem::path& path);
 
 /// Reads DIR. Throws ReportError if DIR holds no run (no config.textproto or archive.csv) or
 /// a file does not parse; a missing optional file (service.json, checkpoints) is a warning.
-RunRecord read_run(const std::filesystem::path& dir);
+/// `known_checkpoint_hash`: the newest checkpoint's config hash, if the caller knows it (see
+/// ReportOptions); when it is config.textproto's the checkpoints are not read.
+RunRecord read_run(const std::filesystem::path& dir, const std::string& known_checkpoint_hash = "");
 
 /// Writes DIR/service.json (atomically). The run driver's half of ServiceFacts.
 void write_service_facts(const std::filesystem::path& dir, const ServiceFacts& facts);
