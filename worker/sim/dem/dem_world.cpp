@@ -70,7 +70,7 @@ struct ContactForce {
 inline ContactForce contact_force(const ContactParams& p, double zeta, double sqrt_kt_ratio,
                                   double nx, double ny, double overlap, double rel_x, double rel_y,
                                   const Body& i, const Body& other, double m_star, double dt,
-                                  Contact& c) {
+                                  Contact& c, double* peak_overlap_m) {
   ContactForce out;
   const double tx = -ny, ty = nx;
   const double u_n = rel_x * nx + rel_y * ny;  // approach speed
@@ -79,9 +79,9 @@ inline ContactForce contact_force(const ContactParams& p, double zeta, double sq
   const double sqrt_m_k_n = std::sqrt(m_star * p.k_n_N_per_m);
   const double c_n = 2.0 * zeta * sqrt_m_k_n;
   double spring = p.k_n_N_per_m * overlap;
-  if (p.unloading_stiffness_ratio != 1.0) {  // Walton & Braun's latching spring (contact_law.hpp)
-    c.peak_overlap_m = std::max(c.peak_overlap_m, overlap);
-    const double plastic = c.peak_overlap_m * (1.0 - 1.0 / p.unloading_stiffness_ratio);
+  if (peak_overlap_m != nullptr) {  // Walton & Braun's latching spring (contact_law.hpp)
+    *peak_overlap_m = std::max(*peak_overlap_m, overlap);
+    const double plastic = *peak_overlap_m * (1.0 - 1.0 / p.unloading_stiffness_ratio);
     const double unloading = p.unloading_stiffness_ratio * p.k_n_N_per_m * (overlap - plastic);
     spring = std::max(0.0, std::min(spring, unloading));
   }
@@ -284,6 +284,9 @@ void DemWorld::find_contacts() {
   const std::size_t n = p_.size();
   std::swap(previous_, contacts_);
   contacts_.clear();
+  const bool latching = params_.unloading_stiffness_ratio != 1.0;
+  std::swap(previous_peak_overlap_m_, peak_overlap_m_);
+  peak_overlap_m_.clear();
   if (n == 0) return;
   double min_x = std::numeric_limits<double>::infinity(), min_y = min_x;
   double max_x = -min_x, max_y = -min_x, max_r = 0;
@@ -327,13 +330,14 @@ void DemWorld::find_contacts() {
       ++history;
     }
     const bool forgotten = !forget_.empty() && (forget_[i] != 0 || (j < n && forget_[j] != 0));
-    if (!forgotten && history < previous_.size() && previous_[history].i == i &&
-        previous_[history].j == j) {
+    const bool kept = !forgotten && history < previous_.size() && previous_[history].i == i &&
+                      previous_[history].j == j;
+    if (kept) {
       c.tangential_spring_m = previous_[history].tangential_spring_m;
       c.rolling_rad = previous_[history].rolling_rad;
-      c.peak_overlap_m = previous_[history].peak_overlap_m;
     }
     contacts_.push_back(c);
+    if (latching) peak_overlap_m_.push_back(kept ? previous_peak_overlap_m_[history] : 0.0);
   };
 
   for (std::size_t i = 0; i < n; ++i) {
@@ -404,7 +408,10 @@ void DemWorld::compute_forces(double dt) {
   if (rebuild_ || moved_half_a_skin()) find_contacts();
   active_ = 0;
   const auto searched = profiling_ ? Clock::now() : Clock::time_point{};
-  for (Contact& c : contacts_) {
+  const bool latching = params_.unloading_stiffness_ratio != 1.0;
+  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+    Contact& c = contacts_[k];
+    double* peak = latching ? &peak_overlap_m_[k] : nullptr;
     const std::uint32_t i = c.i;
     if (c.j < n) {
       const std::uint32_t j = c.j;
@@ -415,12 +422,14 @@ void DemWorld::compute_forces(double dt) {
       // accepts (sum * sum may round down by an ulp).
       if (d2 > sum * sum * (1 + 1e-12)) {
         c = Contact{c.i, c.j};  // a candidate apart: its springs are gone
+        if (peak) *peak = 0;
         continue;
       }
       const double d = std::sqrt(d2);
       const double overlap = sum - d;
       if (overlap <= 0 || d == 0) {
         c = Contact{c.i, c.j};  // a candidate apart: its springs are gone
+        if (peak) *peak = 0;
         continue;
       }
       const double nx = dx / d, ny = dy / d;
@@ -428,9 +437,9 @@ void DemWorld::compute_forces(double dt) {
       const double rel_x = p_.vx[i] - p_.vx[j] - spin * ny;
       const double rel_y = p_.vy[i] - p_.vy[j] + spin * nx;
       const double m_star = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
-      const ContactForce f =
-          contact_force(params_, zeta_, sqrt_kt_ratio_, nx, ny, overlap, rel_x, rel_y,
-                        {p_.radius[i], p_.omega[i]}, {p_.radius[j], p_.omega[j]}, m_star, dt, c);
+      const ContactForce f = contact_force(params_, zeta_, sqrt_kt_ratio_, nx, ny, overlap, rel_x,
+                                           rel_y, {p_.radius[i], p_.omega[i]},
+                                           {p_.radius[j], p_.omega[j]}, m_star, dt, c, peak);
       p_.fx[i] += f.fx;
       p_.fy[i] += f.fy;
       p_.torque[i] += f.torque_i;
@@ -444,6 +453,7 @@ void DemWorld::compute_forces(double dt) {
       const double overlap = p_.radius[i] - dist;
       if (!facing || overlap <= 0) {
         c = Contact{c.i, c.j};
+        if (peak) *peak = 0;
         continue;
       }
       const double nx = -dir_x, ny = -dir_y;
@@ -452,7 +462,7 @@ void DemWorld::compute_forces(double dt) {
       const double rel_y = p_.vy[i] + spin * nx;
       const ContactForce f =
           contact_force(params_, zeta_, sqrt_kt_ratio_, nx, ny, overlap, rel_x, rel_y,
-                        {p_.radius[i], p_.omega[i]}, Body{}, p_.mass[i], dt, c);
+                        {p_.radius[i], p_.omega[i]}, Body{}, p_.mass[i], dt, c, peak);
       p_.fx[i] += f.fx;
       p_.fy[i] += f.fy;
       p_.torque[i] += f.torque_i;
@@ -530,7 +540,8 @@ double DemWorld::elastic_energy_J() const {
   const std::size_t n = p_.size();
   const double k_t = params_.k_t_over_k_n * params_.k_n_N_per_m;
   double e = 0;
-  for (const Contact& c : contacts_) {
+  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+    const Contact& c = contacts_[k];
     double overlap = 0;
     if (c.j < n) {
       const double dx = p_.x[c.j] - p_.x[c.i], dy = p_.y[c.j] - p_.y[c.i];
@@ -544,7 +555,7 @@ double DemWorld::elastic_energy_J() const {
       e += 0.5 * params_.k_n_N_per_m * overlap * overlap;
     } else if (overlap > 0) {  // what unloading returns: f^2 / (2 k_2) of the latching spring
       const double k_2 = params_.unloading_stiffness_ratio * params_.k_n_N_per_m;
-      const double plastic = c.peak_overlap_m * (1.0 - 1.0 / params_.unloading_stiffness_ratio);
+      const double plastic = peak_overlap_m_[k] * (1.0 - 1.0 / params_.unloading_stiffness_ratio);
       const double f =
           std::max(0.0, std::min(params_.k_n_N_per_m * overlap, k_2 * (overlap - plastic)));
       e += 0.5 * f * f / k_2;

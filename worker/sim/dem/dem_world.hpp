@@ -64,7 +64,6 @@ struct Contact {
   std::uint32_t j = 0;
   double tangential_spring_m = 0;  // xi: accumulated tangential displacement
   double rolling_rad = 0;          // the pair's relative rotation while in contact (capped)
-  double peak_overlap_m = 0;       // the largest overlap so far (the plastic normal law's memory)
 };
 
 /// Where a step's time goes, accumulated when profiling is on (wall seconds; never in results).
@@ -169,6 +168,11 @@ class DemWorld {
   Particles p_;
   std::vector<Contact> contacts_;
   std::vector<Contact> previous_;
+  // The latching spring's memory, each contact's largest overlap, beside contacts_ (only with
+  // unloading_stiffness_ratio != 1): kept out of Contact, whose size the elastic law's force
+  // loop feels (24 bytes against 32: about 10 % of a landing).
+  std::vector<double> peak_overlap_m_;
+  std::vector<double> previous_peak_overlap_m_;
   // Cell grid (rebuilt each step): particles of cell c are sorted_[start_[c] .. start_[c+1]).
   std::vector<std::uint32_t> cell_of_, start_, sorted_, fill_;
   std::vector<std::uint32_t> neighbours_;             // candidates of one particle, sorted by index
