@@ -1,9 +1,16 @@
 // The settled bed: packing fraction and determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <string>
+#include <vector>
 
+#include "common/config.hpp"
+#include "worker/sim/dem/dem_world.hpp"
 #include "worker/sim/dem/settled_bed.hpp"
+#include "worker/sim/sand_model.hpp"
 
 namespace longjump::sim::dem {
 namespace {
@@ -48,6 +55,62 @@ TEST(SandBed, IsBitIdenticalForTheSameSpecAndDiffersWithTheSeed) {
   EXPECT_EQ(a.particles.y, b.particles.y);
   spec.seed = 2;
   EXPECT_NE(settle_bed(spec).particles.x, a.particles.x);
+}
+
+// Fastest disk after `steps` steps of a world built from the block with the bed's own law: a
+// settled block is at rest in it.
+double fastest_after(const BedSpec& spec, const SettledBed& bed, int steps) {
+  const std::vector<Wall> box = {{0, -spec.depth_m, 0, 1}, {0, 0, 1, 0}, {spec.length_m, 0, -1, 0}};
+  DemWorld world(spec.contact, spec.gravity_mps2, box, bed.particles);
+  const double dt = bed_time_step_s(spec);
+  for (int k = 0; k < steps; ++k) world.step(dt);
+  double fastest = 0;
+  const Particles& p = world.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    fastest = std::max(fastest, std::hypot(p.vx[i], p.vy[i]));
+  return fastest;
+}
+
+// A world made from the block starts each latching contact on its loading branch: the block
+// is poured and relaxed with that spring, so it rests there as the elastic bed does. (Relaxed
+// with the latch it kept the overlaps of its softer pour as plastic ones, and a world made from it
+// pushed them apart at its first step: 0.16 m/s here, the whole landing bed thrown up.)
+TEST(SandBed, ABedWithTheLatchingSpringRestsInAWorldMadeFromIt) {
+  BedSpec spec = small_bed();
+  spec.length_m = 0.2;
+  spec.depth_m = 0.1;
+  const SettledBed elastic = settle_bed(spec);
+  spec.contact.unloading_stiffness_ratio = 6.25;
+  const SettledBed latched = settle_bed(spec);
+  ASSERT_TRUE(latched.settled);
+  const double elastic_speed = fastest_after(spec, elastic, 2000);
+  const double latched_speed = fastest_after(spec, latched, 2000);
+  std::printf("fastest disk after 2000 steps: %.2e m/s (elastic block), %.2e m/s (latched)\n",
+              elastic_speed, latched_speed);
+  EXPECT_LT(latched_speed, spec.settle_speed_mps);
+}
+
+// The config's field: unset is the elastic spring; a ratio under 1 (unloading softer than
+// loading, which would make energy) is refused naming the field; the step resolves the unloading
+// branch, so 1.6e5 N/m latched 6.25 times steps as the elastic 1e6 N/m does.
+TEST(SandBed, TheLatchingRatioIsCheckedAndSetsTheStep) {
+  RunConfig c = make_effective(load_preset("paper-case1"));
+  c.mutable_sand()->clear_unloading_stiffness_ratio();
+  const double elastic_dt = build_sand_model(c, false).dt_s;
+  EXPECT_EQ(build_sand_model(c, false).contact.unloading_stiffness_ratio, 1.0);
+  c.mutable_sand()->set_normal_stiffness_n_per_m(1e6 / 6.25);
+  c.mutable_sand()->set_unloading_stiffness_ratio(6.25);
+  const SandModel latched = build_sand_model(c, false);
+  EXPECT_EQ(latched.contact.unloading_stiffness_ratio, 6.25);
+  EXPECT_NEAR(latched.dt_s, elastic_dt, 1e-12 * elastic_dt);
+  c.mutable_sand()->set_unloading_stiffness_ratio(0.5);
+  try {
+    build_sand_model(c, false);
+    FAIL() << "a ratio of 0.5 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sand.unloading_stiffness_ratio"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
