@@ -138,12 +138,12 @@ BodyModel build_body_model(const RunConfig& effective) {
   // The limits' damper (BodyConfig.joint_limit_damping_ratio): c = 2 zeta sqrt(k I).
   for (std::size_t j = 0; j < m.joints.size(); ++j) {
     Joint& joint = m.joints[j];
+    const double inertia_kg_m2 = joint_effective_inertia_kg_m2(m, j);
     joint.limit_damping_per_sqrt_stiffness =
-        2.0 * body.joint_limit_damping_ratio() * std::sqrt(joint_effective_inertia_kg_m2(m, j));
+        2.0 * body.joint_limit_damping_ratio() * std::sqrt(inertia_kg_m2);
     // As written before exponential limits existed, so that eq. 5's results stay bit-identical.
-    joint.limit_damping_Nms_per_rad =
-        2.0 * body.joint_limit_damping_ratio() *
-        std::sqrt(joint.stiffness_Nm_per_rad * joint_effective_inertia_kg_m2(m, j));
+    joint.limit_damping_Nms_per_rad = 2.0 * body.joint_limit_damping_ratio() *
+                                      std::sqrt(joint.stiffness_Nm_per_rad * inertia_kg_m2);
   }
 
   const auto& mm = effective.body().muscle_model();
