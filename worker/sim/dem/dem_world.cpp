@@ -56,6 +56,14 @@ inline double rolling_torque(const ContactParams& p, double f_n, const Body& i, 
   return elastic - 2.0 * kRollingDampingRatio * kSqrt2 * r * r * sqrt_m_k_t * spin;
 }
 
+// The latching spring's force at `overlap` below its largest overlap `peak` (contact_law.hpp:
+// Walton & Braun 1986).
+inline double latching_spring_N(const ContactParams& p, double overlap, double peak) {
+  const double plastic = peak * (1.0 - 1.0 / p.unloading_stiffness_ratio);
+  const double unloading = p.unloading_stiffness_ratio * p.k_n_N_per_m * (overlap - plastic);
+  return std::max(0.0, std::min(p.k_n_N_per_m * overlap, unloading));
+}
+
 // The part of the law shared by disk-disk and disk-wall contacts. n points from particle i to
 // the other body; `rel_*` is the velocity of i's contact point relative to the other's.
 struct ContactForce {
@@ -79,11 +87,9 @@ inline ContactForce contact_force(const ContactParams& p, double zeta, double sq
   const double sqrt_m_k_n = std::sqrt(m_star * p.k_n_N_per_m);
   const double c_n = 2.0 * zeta * sqrt_m_k_n;
   double spring = p.k_n_N_per_m * overlap;
-  if (peak_overlap_m != nullptr) {  // Walton & Braun's latching spring (contact_law.hpp)
+  if (peak_overlap_m != nullptr) {  // the latching spring, remembering its largest overlap
     *peak_overlap_m = std::max(*peak_overlap_m, overlap);
-    const double plastic = *peak_overlap_m * (1.0 - 1.0 / p.unloading_stiffness_ratio);
-    const double unloading = p.unloading_stiffness_ratio * p.k_n_N_per_m * (overlap - plastic);
-    spring = std::max(0.0, std::min(spring, unloading));
+    spring = latching_spring_N(p, overlap, *peak_overlap_m);
   }
   const double f_n = spring + c_n * u_n;
   const double k_t = p.k_t_over_k_n * p.k_n_N_per_m;
@@ -554,11 +560,8 @@ double DemWorld::elastic_energy_J() const {
     if (overlap > 0 && params_.unloading_stiffness_ratio == 1.0) {
       e += 0.5 * params_.k_n_N_per_m * overlap * overlap;
     } else if (overlap > 0) {  // what unloading returns: f^2 / (2 k_2) of the latching spring
-      const double k_2 = params_.unloading_stiffness_ratio * params_.k_n_N_per_m;
-      const double plastic = peak_overlap_m_[k] * (1.0 - 1.0 / params_.unloading_stiffness_ratio);
-      const double f =
-          std::max(0.0, std::min(params_.k_n_N_per_m * overlap, k_2 * (overlap - plastic)));
-      e += 0.5 * f * f / k_2;
+      const double f = latching_spring_N(params_, overlap, peak_overlap_m_[k]);
+      e += 0.5 * f * f / (params_.unloading_stiffness_ratio * params_.k_n_N_per_m);
     }
     e += 0.5 * k_t * c.tangential_spring_m * c.tangential_spring_m;
     const double r = rolling_radius(p_.radius[c.i], c.j < n ? p_.radius[c.j] : 0.0);
