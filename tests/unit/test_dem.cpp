@@ -360,6 +360,102 @@ TEST(Dem, RunsAreBitIdentical) {
   EXPECT_EQ(a.omega, b.omega);
 }
 
+// Taking disks out (the sand the floating window leaves behind) and putting new ones in (the
+// column it lays at its front) must not disturb the others: a pile in a box, with friction,
+// rolling resistance and the latching spring, so that its contacts carry history, moves bit for
+// bit as the same pile alone, whether three free-falling disks leave it midway or join it midway.
+// (The pile alone removes or appends no disks at the same step, since either change re-evaluates
+// the forces before the next step.) A contact renumbered wrong, or its history dropped, would
+// change the pile's next steps.
+Particles pile() {
+  Particles particles;
+  for (int i = 0; i < 60; ++i) {
+    // Odd rows offset by 4 mm: each disk lands off-centre on the two below, and slides and rolls.
+    particles.add(0.0105 * (i % 10) + 0.006 + 0.004 * ((i / 10) % 2),
+                  0.006 + 0.0105 * (i / 10) + 0.0005 * (i % 3), kRadius, kMass);
+  }
+  return particles;
+}
+
+ContactParams pile_params() {
+  ContactParams p = params(0.4, 0.5, 0.2);
+  p.unloading_stiffness_ratio = 2.0;
+  return p;
+}
+
+const std::vector<Wall> kBox{{0, 0, 0, 1}, {0, 0, 1, 0}, {0.115, 0, -1, 0}};
+constexpr double kPileDt = 2e-5;
+constexpr int kPileSteps = 1500;
+
+// Three disks high above the pile: they fall freely for the test's 0.06 s.
+Particles strays() {
+  Particles particles;
+  for (int k = 0; k < 3; ++k) particles.add(0.02 + 0.03 * k, 0.5, kRadius, kMass);
+  return particles;
+}
+
+void expect_same_pile(const Particles& a, const Particles& b) {
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.omega, b.omega);
+}
+
+// The pile alone, with an empty removal or append midway.
+Particles pile_alone(bool remove) {
+  DemWorld world(pile_params(), 9.81, kBox, pile());
+  for (int s = 0; s < kPileSteps; ++s) world.step(kPileDt);
+  if (remove) {
+    world.remove({});
+  } else {
+    world.append({});
+  }
+  for (int s = 0; s < kPileSteps; ++s) world.step(kPileDt);
+  return world.particles();
+}
+
+TEST(Dem, RemovingDisksLeavesTheOthersAsIfTheyHadNeverBeen) {
+  // The strays interleaved with the pile (at indices 0, 21 and 42), so that removal renumbers.
+  Particles mixed;
+  const Particles p = pile(), s = strays();
+  std::vector<std::uint32_t> stray_indices;
+  for (std::size_t i = 0, k = 0; i < p.size(); ++i) {
+    if (i % 20 == 0) {
+      stray_indices.push_back(static_cast<std::uint32_t>(mixed.size()));
+      mixed.add(s.x[k], s.y[k], s.radius[k], s.mass[k]);
+      ++k;
+    }
+    mixed.add(p.x[i], p.y[i], p.radius[i], p.mass[i]);
+  }
+  DemWorld world(pile_params(), 9.81, kBox, mixed);
+  for (int step = 0; step < kPileSteps; ++step) world.step(kPileDt);
+  std::size_t with_history = 0;  // the pile has landed: its contacts carry history
+  for (const Contact& c : world.contacts())
+    with_history += c.tangential_spring_m != 0 && c.rolling_rad != 0 ? 1 : 0;
+  EXPECT_GT(with_history, 10u);
+  world.remove(stray_indices);
+  for (int step = 0; step < kPileSteps; ++step) world.step(kPileDt);
+  expect_same_pile(world.particles(), pile_alone(true));
+}
+
+TEST(Dem, AppendedDisksLeaveTheOthersAloneAndMoveThemselves) {
+  DemWorld world(pile_params(), 9.81, kBox, pile());
+  for (int step = 0; step < kPileSteps; ++step) world.step(kPileDt);
+  world.append(strays());
+  for (int step = 0; step < kPileSteps; ++step) world.step(kPileDt);
+  Particles piled = world.particles();
+  // The appended disks fell freely for the second half: y = y0 - g t^2 / 2 (velocity Verlet is
+  // exact under a constant force).
+  const double t = kPileSteps * kPileDt;
+  for (std::size_t k = 60; k < 63; ++k) {
+    EXPECT_NEAR(piled.y[k], 0.5 - 0.5 * 9.81 * t * t, 1e-12);
+    EXPECT_NEAR(piled.vy[k], -9.81 * t, 1e-12);
+  }
+  for (auto* v : {&piled.x, &piled.y, &piled.vx, &piled.omega}) v->resize(60);
+  expect_same_pile(piled, pile_alone(false));
+}
+
 TEST(Dem, BadParametersNameTheField) {
   ContactParams p = params(0.4, 0.5);
   p.restitution = 0;

@@ -4,8 +4,9 @@
 //
 // Tiling: the pit from pit_start_m is the block repeated along x. The block is cut into `columns`
 // equal columns; global column k of the pit holds block column k mod columns. A floating window
-// of `columns` consecutive columns therefore holds every block particle exactly once, which is
-// what keeps its particle count constant as it moves (docs/design.md §1, paper section III-B).
+// of `columns` consecutive columns therefore starts with every block particle exactly once, and
+// the column entering at its front is block column k mod columns, settled (docs/design.md §1,
+// paper section III-B).
 //
 // Must never: hold per-evaluation state, or do I/O.
 #pragma once

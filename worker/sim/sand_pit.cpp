@@ -8,12 +8,25 @@
 namespace longjump::sim {
 namespace {
 
-dem::Particles initial_particles(const SandModel& m, long first_column,
-                                 std::vector<std::vector<std::uint32_t>>& members) {
+// Appends global column k of the floating window's pit (block column k mod columns, tile
+// floor(k / columns)), settled as in the block, in block order.
+void append_column(const SandModel& m, long k, dem::Particles& p) {
   const dem::Particles& block = m.block.particles;
   const auto columns = static_cast<long>(m.columns);
+  const long b = ((k % columns) + columns) % columns;
+  const double offset_m =
+      m.pit_start_m + static_cast<double>((k - b) / columns) * m.block_length_m();
+  for (std::size_t i = 0; i < block.size(); ++i) {
+    if (static_cast<long>(m.column_of[i]) == b)
+      p.add(offset_m + block.x[i], block.y[i], block.radius[i], block.mass[i]);
+  }
+}
+
+// FULL: the block tiled over the pit. FLOATING: the window's columns from the rear, so that its
+// front column is the last `front_count` particles.
+dem::Particles initial_particles(const SandModel& m, long first_column, std::size_t& front_count) {
+  const dem::Particles& block = m.block.particles;
   dem::Particles p;
-  members.assign(m.columns, {});
   if (m.mode == v1::FULL) {
     const auto tiles = static_cast<long>(std::llround(m.pit_length_m / m.block_length_m()));
     for (long t = 0; t < tiles; ++t) {
@@ -24,14 +37,11 @@ dem::Particles initial_particles(const SandModel& m, long first_column,
     }
     return p;
   }
-  // Global column k holds block column k mod columns, tile floor(k / columns).
-  for (std::size_t i = 0; i < block.size(); ++i) {
-    const long b = m.column_of[i];
-    const long k = first_column + (((b - first_column) % columns) + columns) % columns;
-    const long tile = (k - b) / columns;
-    members[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(p.size()));
-    p.add(m.pit_start_m + static_cast<double>(tile) * m.block_length_m() + block.x[i], block.y[i],
-          block.radius[i], block.mass[i]);
+  const auto columns = static_cast<long>(m.columns);
+  for (long k = first_column; k < first_column + columns; ++k) {
+    const std::size_t before = p.size();
+    append_column(m, k, p);
+    front_count = p.size() - before;
   }
   return p;
 }
@@ -46,16 +56,18 @@ SandPit::SandPit(const SandModel& model, double rear_x_m)
     : model_(model),
       first_column_(rear_column_for(model, rear_x_m)),
       world_(model.contact, model.gravity_mps2, {},
-             initial_particles(model, first_column_, members_)) {
+             initial_particles(model, first_column_, front_count_)) {
   if (model_.mode == v1::FLOATING) world_.set_frozen(front_members(), true);
   set_walls();
   world_.set_capsule_law(model_.body.law);  // the body's segments, set by the landing each step
 }
 
-const std::vector<std::uint32_t>& SandPit::front_members() const {
-  const auto columns = static_cast<long>(model_.columns);
-  const long k = first_column_ + columns - 1;
-  return members_[static_cast<std::size_t>(((k % columns) + columns) % columns)];
+std::vector<std::uint32_t> SandPit::front_members() const {
+  const std::size_t n = world_.particles().size();
+  std::vector<std::uint32_t> ids(front_count_);
+  for (std::size_t k = 0; k < front_count_; ++k)
+    ids[k] = static_cast<std::uint32_t>(n - front_count_ + k);
+  return ids;
 }
 
 double SandPit::rear_x_m() const {
@@ -132,17 +144,20 @@ std::size_t SandPit::follow(std::span<const dem::KinematicCapsule> body, double 
 std::size_t SandPit::follow(double body_front_x_m, double body_rear_x_m, double t_s) {
   if (model_.mode != v1::FLOATING) return 0;
   std::size_t moved = 0;
-  const dem::Particles& block = model_.block.particles;
   const auto columns = static_cast<long>(model_.columns);
   while (front_x_m() < body_front_x_m + model_.window_lead_m &&
          rear_x_m() + model_.column_width_m <= body_rear_x_m - model_.window_rear_margin_m) {
-    const long b = ((first_column_ % columns) + columns) % columns;
-    const std::vector<std::uint32_t>& ids = members_[static_cast<std::size_t>(b)];
-    // The imprint this column carries leaves with it: record it first.
+    // The sand behind the rear column's front edge leaves, recorded first: the imprint the body
+    // left there. It is whatever lies there now, not the column's own disks, some of which the
+    // landing threw or pushed on: those stay in the window, with the body.
+    const double cut_x = rear_x_m() + model_.column_width_m;
     SandSnapshot mark;
     mark.t_s = t_s;
+    std::vector<std::uint32_t> behind;
     const dem::Particles& p = world_.particles();
-    for (const std::uint32_t i : ids) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!(p.x[i] < cut_x)) continue;
+      behind.push_back(static_cast<std::uint32_t>(i));
       mark.x.push_back(p.x[i]);
       mark.y.push_back(p.y[i]);
       mark.radius.push_back(p.radius[i]);
@@ -150,21 +165,15 @@ std::size_t SandPit::follow(double body_front_x_m, double body_rear_x_m, double 
       mark.vy.push_back(p.vy[i]);
     }
     marks_.push_back(std::move(mark));
-    // Settled again, one window length ahead: global column first + columns.
-    const long k = first_column_ + columns;
-    const long tile = (k - b) / columns;
-    std::vector<double> x, y;
-    for (std::size_t i = 0; i < block.size(); ++i) {
-      if (static_cast<long>(model_.column_of[i]) != b) continue;
-      x.push_back(model_.pit_start_m + static_cast<double>(tile) * model_.block_length_m() +
-                  block.x[i]);
-      y.push_back(block.y[i]);
-    }
-    // The frozen front column thaws, in its settled place; the moved column, settled in the
-    // place the pit's sand would be, is the new frozen front.
+    // The frozen front column thaws, in its settled place; the next column, settled in the place
+    // the pit's sand would be, enters beyond it as the new frozen front.
     world_.set_frozen(front_members(), false);
-    world_.place(ids, x, y);
-    world_.set_frozen(ids, true);
+    world_.remove(behind);
+    dem::Particles column;
+    append_column(model_, first_column_ + columns, column);
+    world_.append(column);
+    front_count_ = column.size();
+    world_.set_frozen(front_members(), true);
     ++first_column_;
     set_walls();
     ++moved;

@@ -3,15 +3,16 @@
 //
 // The floating window covers `columns` consecutive global columns [first, first + columns). When
 // the athlete's front gets within window_lead of the window's front (and the athlete is clear of
-// the rearmost column by window_rear_margin), the rearmost column is
-// recorded (its particles' state goes to `marks`, the imprint left behind) and its particles are
-// put back, settled as in the block, one window length further on: the particle count never
-// changes, and the sand that enters at the front is settled sand, not loose. The front column is
-// frozen in its settled place, so the window's ragged face meets the sand the pit would have
-// there, and thaws when the next column arrives in front of it. Beyond each end, a rigid surface
-// at y = 0 carries the sand thrown or pushed out of the window.
+// the rearmost column by window_rear_margin), the sand behind the rearmost column's front edge
+// leaves the world (its state goes to `marks`, the imprint left behind) and the next column enters
+// at the front, settled as in the block: sand that enters is settled sand, not loose. What leaves
+// is whatever lies behind that edge, so the sand the landing threw or pushed forward stays with the
+// body, and the particle count changes only by what the body carries on (a few per cent). The
+// front column is frozen in its settled place, so the window's ragged face meets the sand the pit
+// would have there, and thaws when the next column enters in front of it. Beyond each end, a rigid
+// surface at y = 0 carries the sand thrown or pushed out of the window.
 //
-// Must never: do I/O, or change the particle count.
+// Must never: do I/O.
 #pragma once
 
 #include <optional>
@@ -64,13 +65,14 @@ class SandPit {
 
  private:
   void set_walls();
-  /// The world indices of the window's front column, frozen in its settled place.
-  const std::vector<std::uint32_t>& front_members() const;
+  /// The world indices of the window's front column, frozen in its settled place: the last
+  /// front_count_ particles (each column enters at the end).
+  std::vector<std::uint32_t> front_members() const;
 
   // Declared before world_, whose construction fills them.
   const SandModel& model_;
-  long first_column_ = 0;                            // FLOATING: global index of the rear column
-  std::vector<std::vector<std::uint32_t>> members_;  // block column -> world particle indices
+  long first_column_ = 0;        // FLOATING: global index of the rear column
+  std::size_t front_count_ = 0;  // FLOATING: particles in the front column
   dem::DemWorld world_;
   std::vector<SandSnapshot> marks_;
   std::size_t moved_ = 0;

@@ -335,9 +335,8 @@ void DemWorld::find_contacts() {
            (previous_[history].i < i || (previous_[history].i == i && previous_[history].j < j))) {
       ++history;
     }
-    const bool forgotten = !forget_.empty() && (forget_[i] != 0 || (j < n && forget_[j] != 0));
-    const bool kept = !forgotten && history < previous_.size() && previous_[history].i == i &&
-                      previous_[history].j == j;
+    const bool kept =
+        history < previous_.size() && previous_[history].i == i && previous_[history].j == j;
     if (kept) {
       c.tangential_spring_m = previous_[history].tangential_spring_m;
       c.rolling_rad = previous_[history].rolling_rad;
@@ -371,22 +370,81 @@ void DemWorld::find_contacts() {
         add_contact(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n + w));
     }
   }
-  forget_.clear();
   x_ref_ = p_.x;
   y_ref_ = p_.y;
   rebuild_ = false;
 }
 
-void DemWorld::place(const std::vector<std::uint32_t>& indices, const std::vector<double>& x,
-                     const std::vector<double>& y) {
-  forget_.assign(p_.size(), 0);
-  for (std::size_t k = 0; k < indices.size(); ++k) {
-    const std::uint32_t i = indices[k];
-    p_.x[i] = x[k];
-    p_.y[i] = y[k];
-    p_.vx[i] = p_.vy[i] = p_.omega[i] = 0;
-    forget_[i] = 1;
+void DemWorld::remove(std::span<const std::uint32_t> indices) {
+  const std::size_t n = p_.size();
+  constexpr std::uint32_t kGone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> new_index(n);
+  std::size_t kept = 0;
+  for (std::size_t i = 0, r = 0; i < n; ++i) {
+    if (r < indices.size() && indices[r] == i) {
+      new_index[i] = kGone;
+      ++r;
+    } else {
+      new_index[i] = static_cast<std::uint32_t>(kept++);
+    }
   }
+  const auto compact = [&](auto& v) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (new_index[i] != kGone) v[new_index[i]] = v[i];
+    v.resize(kept);
+  };
+  for (auto* v : {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.omega, &p_.fx, &p_.fy, &p_.torque, &p_.radius,
+                  &p_.mass, &p_.inertia, &inv_mass_, &inv_inertia_}) {
+    compact(*v);
+  }
+  // The contacts that remain, renumbered: the order by (i, j) survives, since the renumbering is
+  // monotonic and walls (j >= count) stay after every disk.
+  const bool latching = params_.unloading_stiffness_ratio != 1.0;
+  std::size_t out = 0;
+  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+    Contact c = contacts_[k];
+    const std::uint32_t i = new_index[c.i];
+    const std::uint32_t j = c.j < n ? new_index[c.j] : static_cast<std::uint32_t>(kept + (c.j - n));
+    if (i == kGone || j == kGone) continue;
+    c.i = i;
+    c.j = j;
+    contacts_[out] = c;
+    if (latching) peak_overlap_m_[out] = peak_overlap_m_[k];
+    ++out;
+  }
+  contacts_.resize(out);
+  if (latching) peak_overlap_m_.resize(out);
+  // The grid's indices and the reference positions are stale until the next search.
+  nx_ = ny_ = 0;
+  forces_valid_ = false;
+  rebuild_ = true;
+}
+
+void DemWorld::append(const Particles& more) {
+  const std::size_t n = p_.size(), added = more.size();
+  const auto extend = [](std::vector<double>& v, const std::vector<double>& w) {
+    v.insert(v.end(), w.begin(), w.end());
+  };
+  extend(p_.x, more.x);
+  extend(p_.y, more.y);
+  extend(p_.vx, more.vx);
+  extend(p_.vy, more.vy);
+  extend(p_.omega, more.omega);
+  extend(p_.fx, more.fx);
+  extend(p_.fy, more.fy);
+  extend(p_.torque, more.torque);
+  extend(p_.radius, more.radius);
+  extend(p_.mass, more.mass);
+  extend(p_.inertia, more.inertia);
+  for (std::size_t i = 0; i < added; ++i) {
+    inv_mass_.push_back(1.0 / more.mass[i]);
+    inv_inertia_.push_back(1.0 / more.inertia[i]);
+    max_radius_ = std::max(max_radius_, more.radius[i]);
+  }
+  // Wall contacts are numbered after the disks.
+  for (Contact& c : contacts_)
+    if (c.j >= n) c.j += static_cast<std::uint32_t>(added);
+  nx_ = ny_ = 0;
   forces_valid_ = false;
   rebuild_ = true;
 }
@@ -402,7 +460,7 @@ void DemWorld::set_frozen(const std::vector<std::uint32_t>& indices, bool frozen
   forces_valid_ = false;
 }
 
-void DemWorld::compute_forces(double dt) {
+void DemWorld::compute_forces(double dt, bool advance_history) {
   using Clock = std::chrono::steady_clock;
   const auto started = profiling_ ? Clock::now() : Clock::time_point{};
   const std::size_t n = p_.size();
@@ -415,9 +473,20 @@ void DemWorld::compute_forces(double dt) {
   active_ = 0;
   const auto searched = profiling_ ? Clock::now() : Clock::time_point{};
   const bool latching = params_.unloading_stiffness_ratio != 1.0;
+  // Re-evaluated without advancing (after a change of particles, walls or frozen set), the forces
+  // are those of the springs as they stand: each contact's history is read into a scratch copy,
+  // and the springs do not move.
+  Contact scratch;
+  double scratch_peak = 0;
+  const double dt_history = advance_history ? dt : 0.0;
   for (std::size_t k = 0; k < contacts_.size(); ++k) {
-    Contact& c = contacts_[k];
-    double* peak = latching ? &peak_overlap_m_[k] : nullptr;
+    if (!advance_history) scratch = contacts_[k];
+    Contact& c = advance_history ? contacts_[k] : scratch;
+    double* peak = nullptr;
+    if (latching) {
+      scratch_peak = peak_overlap_m_[k];
+      peak = advance_history ? &peak_overlap_m_[k] : &scratch_peak;
+    }
     const std::uint32_t i = c.i;
     if (c.j < n) {
       const std::uint32_t j = c.j;
@@ -443,9 +512,9 @@ void DemWorld::compute_forces(double dt) {
       const double rel_x = p_.vx[i] - p_.vx[j] - spin * ny;
       const double rel_y = p_.vy[i] - p_.vy[j] + spin * nx;
       const double m_star = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
-      const ContactForce f = contact_force(params_, zeta_, sqrt_kt_ratio_, nx, ny, overlap, rel_x,
-                                           rel_y, {p_.radius[i], p_.omega[i]},
-                                           {p_.radius[j], p_.omega[j]}, m_star, dt, c, peak);
+      const ContactForce f = contact_force(
+          params_, zeta_, sqrt_kt_ratio_, nx, ny, overlap, rel_x, rel_y,
+          {p_.radius[i], p_.omega[i]}, {p_.radius[j], p_.omega[j]}, m_star, dt_history, c, peak);
       p_.fx[i] += f.fx;
       p_.fy[i] += f.fy;
       p_.torque[i] += f.torque_i;
@@ -468,7 +537,7 @@ void DemWorld::compute_forces(double dt) {
       const double rel_y = p_.vy[i] + spin * nx;
       const ContactForce f =
           contact_force(params_, zeta_, sqrt_kt_ratio_, nx, ny, overlap, rel_x, rel_y,
-                        {p_.radius[i], p_.omega[i]}, Body{}, p_.mass[i], dt, c, peak);
+                        {p_.radius[i], p_.omega[i]}, Body{}, p_.mass[i], dt_history, c, peak);
       p_.fx[i] += f.fx;
       p_.fy[i] += f.fy;
       p_.torque[i] += f.torque_i;
@@ -490,7 +559,7 @@ void DemWorld::step(double dt) {
   const double before = timings_.contact_search_s + timings_.contact_forces_s;
   const std::size_t n = p_.size();
   if (!forces_valid_) {
-    compute_forces(dt);
+    compute_forces(dt, false);
     forces_valid_ = true;
   }
   old_fx_.assign(p_.fx.begin(), p_.fx.end());
@@ -511,7 +580,7 @@ void DemWorld::step(double dt) {
     p_.vy[i] += half * p_.fy[i];
     p_.omega[i] += half_rot * p_.torque[i];
   }
-  compute_forces(dt);
+  compute_forces(dt, true);
   // Correct the prediction: v_end = v_half + dt/2 a_new.
   for (std::size_t i = 0; i < n; ++i) {
     const double half = 0.5 * dt * inv_mass_[i];

@@ -123,10 +123,14 @@ class DemWorld {
     }
   }
 
-  /// Puts particles at new positions, at rest, forgetting their contact history (a settled block
-  /// moved by the floating window). Forces are re-evaluated before the next step.
-  void place(const std::vector<std::uint32_t>& indices, const std::vector<double>& x,
-             const std::vector<double>& y);
+  /// Takes the particles at `indices` (ascending, no repeats) out of the world, with their
+  /// contacts (sand the floating window leaves behind). The others keep their order, state and
+  /// contact history; an index above a removed one moves down by one for each removed below it.
+  /// Forces are re-evaluated before the next step.
+  void remove(std::span<const std::uint32_t> indices);
+  /// Appends `more`'s disks, in its order and with its state, with no contact history (settled
+  /// sand the floating window lays at its front). Forces are re-evaluated before the next step.
+  void append(const Particles& more);
 
   /// Frozen particles keep their place (infinite mass) while the others still push on them: the
   /// settled sand just beyond the floating window's front, holding its ragged face as the pit's
@@ -157,7 +161,10 @@ class DemWorld {
  private:
   void find_contacts();
   bool moved_half_a_skin() const;
-  void compute_forces(double dt_s);
+  /// The forces at the current positions. `advance_history`: the step's evaluation, which moves
+  /// the contacts' tangential and rolling springs over dt_s and the latching spring's peaks;
+  /// otherwise they are read, not moved (a re-evaluation before a step, after a change).
+  void compute_forces(double dt_s, bool advance_history);
   void capsule_forces();
 
   ContactParams params_;
@@ -190,7 +197,6 @@ class DemWorld {
   double grid_x0_ = 0, grid_y0_ = 0, cell_ = 1;
   std::size_t nx_ = 0, ny_ = 0;
   std::vector<double> inv_mass_, inv_inertia_;  // 0 for a frozen particle
-  std::vector<std::uint8_t> forget_;  // per particle: drop its contact history at the next search
   double max_radius_ = 0;
   std::vector<KinematicCapsule> capsules_;
   std::vector<CapsuleReaction> reactions_;
