@@ -136,7 +136,8 @@ Ensemble ensemble_of(const std::vector<Drag>& runs) {
 
 // The ensemble: the impulse history (the drag integrated from the start) within 5 % of the full
 // pit's total at every bin; the mean drag in each bin within 5 % of the mean drag, or within
-// two standard errors of the difference where the runs' own scatter is larger than that.
+// three standard errors of the difference where the runs' own scatter is larger than that (with
+// two, one of the five bins would miss by chance in about one run in four).
 TEST(DragLong, EnsembleMatchesTheFullPitsDragHistory) {
   std::vector<Drag> floating, full;
   for (int k = 0; k < kEnsemble; ++k) {
@@ -161,7 +162,7 @@ TEST(DragLong, EnsembleMatchesTheFullPitsDragHistory) {
         "bin %zu: floating %6.1f +- %5.1f N, full %6.1f +- %5.1f N; impulse %.2f / %.2f N s\n", b,
         f.mean_N[b], f.sd_N[b], g.mean_N[b], g.sd_N[b], impulse_f, impulse_g);
     EXPECT_NEAR(impulse_f, impulse_g, 0.05 * total_g) << "bin " << b;
-    EXPECT_NEAR(f.mean_N[b], g.mean_N[b], std::max(0.05 * mean_drag, 2 * standard_error))
+    EXPECT_NEAR(f.mean_N[b], g.mean_N[b], std::max(0.05 * mean_drag, 3 * standard_error))
         << "bin " << b;
   }
   testing::Test::RecordProperty("impulse_ratio", std::to_string(total_f / total_g));
