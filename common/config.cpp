@@ -178,7 +178,8 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!sand->has_max_radius_m()) sand->set_max_radius_m(0.012);
   if (!sand->has_particle_density_kg_m3()) sand->set_particle_density_kg_m3(2100);
   if (!sand->has_out_of_plane_depth_m()) sand->set_out_of_plane_depth_m(0.02);
-  if (!sand->has_normal_stiffness_n_per_m()) sand->set_normal_stiffness_n_per_m(1e6);
+  if (!sand->has_normal_stiffness_n_per_m()) sand->set_normal_stiffness_n_per_m(1.6e5);
+  if (!sand->has_unloading_stiffness_ratio()) sand->set_unloading_stiffness_ratio(6.25);
   if (!sand->has_tangential_stiffness_ratio()) sand->set_tangential_stiffness_ratio(2.0 / 7.0);
   if (!sand->has_restitution()) sand->set_restitution(0.4);
   if (!sand->has_friction()) sand->set_friction(0.5);

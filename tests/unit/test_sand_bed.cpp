@@ -90,12 +90,13 @@ TEST(SandBed, ABedWithTheLatchingSpringRestsInAWorldMadeFromIt) {
   EXPECT_LT(latched_speed, spec.settle_speed_mps);
 }
 
-// The config's field: unset is the elastic spring; a ratio under 1 (unloading softer than
-// loading, which would make energy) is refused naming the field; the step resolves the unloading
-// branch, so 1.6e5 N/m latched 6.25 times steps as the elastic 1e6 N/m does.
+// The config's field: 1 is the elastic spring; a ratio under 1 (unloading softer than loading,
+// which would make energy), or none, is refused naming the field; the step resolves the
+// unloading branch, so 1.6e5 N/m latched 6.25 times steps as the elastic 1e6 N/m does.
 TEST(SandBed, TheLatchingRatioIsCheckedAndSetsTheStep) {
   RunConfig c = make_effective(load_preset("paper-case1"));
-  c.mutable_sand()->clear_unloading_stiffness_ratio();
+  c.mutable_sand()->set_normal_stiffness_n_per_m(1e6);
+  c.mutable_sand()->set_unloading_stiffness_ratio(1.0);
   const double elastic_dt = build_sand_model(c, false).dt_s;
   EXPECT_EQ(build_sand_model(c, false).contact.unloading_stiffness_ratio, 1.0);
   c.mutable_sand()->set_normal_stiffness_n_per_m(1e6 / 6.25);
@@ -103,6 +104,15 @@ TEST(SandBed, TheLatchingRatioIsCheckedAndSetsTheStep) {
   const SandModel latched = build_sand_model(c, false);
   EXPECT_EQ(latched.contact.unloading_stiffness_ratio, 6.25);
   EXPECT_NEAR(latched.dt_s, elastic_dt, 1e-12 * elastic_dt);
+  // Left out of a config that was not made effective: the field is named, not taken as 0.
+  c.mutable_sand()->clear_unloading_stiffness_ratio();
+  try {
+    build_sand_model(c, false);
+    FAIL() << "a config without the ratio was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sand.unloading_stiffness_ratio"), std::string::npos)
+        << e.what();
+  }
   c.mutable_sand()->set_unloading_stiffness_ratio(0.5);
   try {
     build_sand_model(c, false);

@@ -45,10 +45,7 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   m.contact.restitution = c.restitution();
   m.contact.friction = c.friction();
   m.contact.rolling_friction = c.rolling_friction();
-  // Unset: the elastic spring. Left out of the effective config rather than filled in, so that
-  // the configs (and hashes) of runs made before the option existed are unchanged.
-  if (c.has_unloading_stiffness_ratio())
-    m.contact.unloading_stiffness_ratio = c.unloading_stiffness_ratio();
+  m.contact.unloading_stiffness_ratio = c.unloading_stiffness_ratio();
   try {
     dem::validate_contact_params(m.contact);
   } catch (const std::invalid_argument& e) {
