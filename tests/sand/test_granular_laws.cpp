@@ -217,14 +217,15 @@ void expect_uehara_scaling(int positions, bool check_density) {
     EXPECT_NEAR(b, 0.5, 0.1);
   }
 }
-// Not met, at the edge: d ~ H^0.35 over 2 positions but H^0.42 over 5 (1/3 +- 0.07 wanted; was
-// H^-0.04), and d ~ rho^0.69-0.77 over density ratios 0.5-4 (0.5 +- 0.1; was 0.46): the denser
-// and faster disks reach 5-10 cm, 2.5-5 disk diameters, where the bed's resistance grows with
-// depth more slowly than sand's at first, then faster.
-TEST(GranularLaws, DISABLED_ImpactDepthScalesAsTheCubeRootOfTheDrop) {
+// Met on the latching bed: d ~ H^0.34 over 2 positions, H^0.31 over 5 (the elastic bed: H^0.35
+// over 2 but H^0.42 over 5). Not met: d ~ rho^0.62-0.67 over density ratios 0.5-4 (0.5 +- 0.1;
+// elastic 0.69-0.77):
+// the denser and faster disks reach 5-8 cm, 2.5-4 disk diameters, where the bed's resistance
+// grows with depth more slowly than sand's at first, then faster.
+TEST(GranularLaws, ImpactDepthScalesAsTheCubeRootOfTheDrop) {
   expect_uehara_scaling(2, false);
 }
-TEST(GranularLawsLong, DISABLED_ImpactDepthScalesAsTheCubeRootOfTheDrop) {
+TEST(GranularLawsLong, ImpactDepthScalesAsTheCubeRootOfTheDrop) {
   expect_uehara_scaling(5, false);
 }
 TEST(GranularLaws, DISABLED_ImpactDepthScalesAsUehara) {
@@ -238,9 +239,9 @@ TEST(GranularLaws, DISABLED_ImpactDepthScalesAsUehara) {
 // the law must explain at least 90 % of the impulse history's variance (R^2 >= 0.9). The
 // impulse, not the force, is fitted: a coarse bed's force is a train of disk collisions.
 //
-// Not met: R^2 0.80 (d1 2.4 cm, k 19 N/m per slab): the force comes as a few collisions with
-// single disks, each a tenth of the impulse.
-TEST(GranularLaws, DISABLED_ImpactForceFollowsKatsuragiDurian) {
+// Met on the latching bed: R^2 0.97 (d1 2.6 cm, k 227 N/m per slab). On the elastic bed it was not:
+// R^2 0.80 (d1 2.4 cm, k 19 N/m), the force a few collisions with single disks that sprang back.
+TEST(GranularLaws, ImpactForceFollowsKatsuragiDurian) {
   const lab::Impact imp = lab::impact(default_sand(), 0.05, 2.0, 0.8, 1.5);
   const double g = default_sand().gravity_mps2, m = imp.mass_kg;
   const double v0 = imp.samples.front().state.vy;
@@ -289,9 +290,9 @@ TEST(GranularLaws, DISABLED_ImpactForceFollowsKatsuragiDurian) {
 // pressure, wall friction raising it; Albert, Pfeifer, Barabasi & Schiffer 1999, PRL 82, 205,
 // drag ~ gamma h^2 w). Depths of 10-20 cm: 5-10 disks.
 //
-// Not met: K = 7.5-10.9 against 3.0-6.0 at phi 30.2 deg, growing as h^1.38; speed-independent
-// within 15 % at two of three depths: a resistance that does not vanish with depth is added to
-// the passive wedge's.
+// Not met: K = 7.6-12.2 against 3.2-6.4 at phi 31.5 deg, growing as h^1.25 (elastic bed: 7.5-10.9,
+// h^1.38); speed-independent within 15 % at two of three depths: a resistance that does not
+// vanish with depth is added to the passive wedge's.
 TEST(GranularLaws, DISABLED_SlowDragIsPassiveEarthPressure) {
   const double w = 0.3, gamma = unit_weight_N_m3(), phi = measured_phi_deg() * kDeg;
   std::vector<double> h, F;
@@ -344,8 +345,8 @@ void expect_fast_drag(bool check_coefficient) {
 TEST(GranularLaws, FastDragGrowsAsSpeedSquaredWithLift) {
   expect_fast_drag(false);
 }
-// Not met by a little: C = 2.03-2.32 at 3-6 m/s (the bow wave ahead of the capsule is higher than
-// its 5 cm immersed depth, which C's frontal area counts).
+// Not met by a little: C = 1.95-2.28 at 3-6 m/s (elastic bed: 2.03-2.32; the bow wave ahead of the
+// capsule is higher than its 5 cm immersed depth, which C's frontal area counts).
 TEST(GranularLaws, DISABLED_FastDragCoefficientIsOneToTwo) {
   expect_fast_drag(true);
 }
@@ -369,13 +370,14 @@ void expect_sled(int positions) {
     EXPECT_LT(s.rebound_mps, 0.5);
   }
 }
-// Not met: with the plane-strain correction (the trunk's side bears as a footing 0.3 m wide) it
-// sinks 1.5 cm (1.2 without; at least 2 cm wanted), rebounds at 0.72 m/s and stops after 1.55 m
-// (0.4-1.5 m wanted). The impact's first peak stops it: a flat plate pushed at 4 m/s meets ten
-// times the bearing plus the bed's own inertial drag, and stiffer contacts raise that first peak
-// (README, "What stops a flat trunk within a centimetre"). Not cured by scaling the body's force
-// to a narrower width (0.11 m: 1.9 cm), softer, stiffer or more damped contacts, a deeper pit,
-// disks of 4-6 mm (0.8 cm) or a looser pour (packing 0.75: 1.2-1.9 cm).
+// Not met, narrowly: on the latching bed it sinks 1.8-2.0 cm over four positions (at least 2 cm
+// wanted), stops after 1.13-1.27 m (met) and rebounds at 0.46-0.59 m/s (under 0.5 wanted). On the
+// elastic bed it sank 1.2 cm (1.5 with the plane-strain correction), rebounded at 0.68-0.72 m/s
+// and stopped after 1.45-1.55 m: the impact's first peak stopped it, its springs giving the
+// energy back (README, "What stops a flat trunk within a centimetre"), which neither a narrower
+// width (0.11 m: 1.9 cm), softer, stiffer or more damped contacts, a deeper pit, disks of 4-6 mm
+// (0.8 cm) nor a looser pour (packing 0.75: 1.2-1.9 cm) cured. The latching spring keeps most of
+// the energy.
 TEST(GranularLaws, DISABLED_TrunkSledSinksAndStops) {
   expect_sled(1);
 }
@@ -416,13 +418,15 @@ void expect_fast_plate(const std::vector<double>& xs) {
     EXPECT_LE(p, bound) << v << " m/s";
   }
 }
-// Not met, by far: at 4 m/s the mean is 1480 kPa over 3 positions (1530 over 7), against at most
-// 370 kPa (phi_0 0.770, q_qs 61 kPa); at 1 m/s 157 kPa (180 over 7; single positions 100-540)
-// against at most 80. The excess grows with the plate's speed and depth and with the contacts'
-// stiffness (k_n 3e5 N/m: 684 kPa at 4 m/s; 1e5 N/m: 292), not with their damping (restitution
-// 0.9 leaves it): the bed answers a fast flat intruder as an elastic solid loaded faster than it
-// yields. A softer bed does not cure the sled, though: at 1e5 N/m it sinks 1.9 cm instead of 1.2
-// and rebounds faster (1.4-1.7 m/s against 0.7).
+// Not met. On the latching bed, at 4 m/s, by 1 %: a mean of 439 kPa over 3 positions against at
+// most 435 (phi_0 0.780, q_qs 70 kPa); at 1 m/s, by far: 247 kPa against at most 93. On the elastic
+// bed at 4 m/s it was 1480 kPa over 3 positions (1530 over 7), against at most 370 kPa (phi_0
+// 0.770, q_qs 61 kPa); at 1 m/s 157 kPa (180 over 7; single positions 100-540) against at most 80.
+// The excess grows with the plate's speed and depth and with the contacts' stiffness (k_n 3e5 N/m:
+// 684 kPa at 4 m/s; 1e5 N/m: 292), not with their damping (restitution 0.9 leaves it): the bed
+// answers a fast flat intruder as an elastic solid loaded faster than it yields. A softer bed does
+// not cure the sled, though: at 1e5 N/m it sinks 1.9 cm instead of 1.2 and rebounds faster (1.4-1.7
+// m/s against 0.7).
 TEST(GranularLaws, DISABLED_FastFlatPlateMeetsAtMostACompactionFront) {
   expect_fast_plate({0.9, 1.8, 2.7});
 }
