@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""The numbers of docs/results/README.md's comparison with the paper, from a run's report.
+
+    docs/results/summarise.py RUN_DIR
+
+RUN_DIR is a run directory after `longjump-master report RUN_DIR` (it holds solutions/<name>/
+with the selected solutions simulated again: objectives.json, motion.sto, activations.sto,
+joint_forces.sto). For each selected solution it prints what the paper's findings are about:
+when and where it lands, the trunk's and knee's angles at first contact, where the hips end,
+the lower-limb activations before contact, in the first 0.2 s after it and from then to the end
+of the controls (1.2 s), and the peaks of the 30 ms mean axial force at hip, knee and ankle.
+Standard library only: the .sto files are OpenSim storage (a header, `endheader`, then a table).
+"""
+import json
+import pathlib
+import sys
+
+CONTROLS_END_S = 1.2   # the paper's control span (docs/genome.md)
+EARLY_S = 0.2          # "the first 0.2 s after contact"
+BEFORE_S = 0.1         # "the 0.1 s before contact"
+FILTER_S = 0.03        # the joint-load filter of J3 (simulation.joint_load_filter_s)
+LOWER_LIMB = ["IL", "RF", "VAS", "GLM", "HAM", "BFsh", "GAS", "SO", "TA"]
+
+
+def read_sto(path):
+    text = pathlib.Path(path).read_text()
+    table = text.split("endheader\n", 1)[1].splitlines()
+    names = table[0].split("\t")
+    rows = [[float(v) for v in line.split("\t")] for line in table[1:] if line.strip()]
+    return {name: [row[i] for row in rows] for i, name in enumerate(names)}
+
+
+def mean_over(series, times, t0, t1):
+    values = [v for v, t in zip(series, times) if t0 <= t < t1]
+    return sum(values) / len(values) if values else float("nan")
+
+
+def moving_mean(series, times, window_s):
+    out, start, total = [], 0, 0.0
+    for i, v in enumerate(series):
+        total += v
+        while times[i] - times[start] > window_s:
+            total -= series[start]
+            start += 1
+        out.append(total / (i - start + 1))
+    return out
+
+
+def peaks(series, times, after_s, fraction=0.6):
+    """Local maxima after `after_s` above `fraction` of the largest, as (time, value)."""
+    top = max((v for v, t in zip(series, times) if t >= after_s), default=0.0)
+    found = []
+    for i in range(1, len(series) - 1):
+        if times[i] < after_s or series[i] < fraction * top:
+            continue
+        if series[i] >= series[i - 1] and series[i] > series[i + 1]:
+            if found and times[i] - found[-1][0] < 0.05:  # one peak, not its ripples
+                if series[i] > found[-1][1]:
+                    found[-1] = (times[i], series[i])
+                continue
+            found.append((times[i], series[i]))
+    return found
+
+
+def summarise(solution):
+    objectives = json.loads((solution / "objectives.json").read_text())
+    motion = read_sto(solution / "motion.sto")
+    activations = read_sto(solution / "activations.sto")
+    forces = read_sto(solution / "joint_forces.sto")
+    t = motion["time"]
+    contact = objectives["first_contact"]["time_s"]
+    at_contact = min(range(len(t)), key=lambda i: abs(t[i] - contact))
+    print(f"== {solution.name}: {objectives['status']}")
+    for name, value in objectives["objectives"].items():
+        print(f"  {name}: {value:.4g}")
+    print(f"  first contact {contact:.3f} s at x = {objectives['first_contact']['x_m']:.3f} m")
+    print(f"  at contact: trunk {motion['upper_body_angle'][at_contact]:.0f} deg from the "
+          f"horizontal (90 upright), knee {motion['knee_joint_angle'][at_contact]:.0f} deg, hip "
+          f"{motion['hip_joint_angle'][at_contact]:.0f} deg")
+    end = len(t) - 1
+    print(f"  at the end ({t[end]:.2f} s): thigh centre {motion['thigh_y'][end]:.3f} m above the "
+          f"surface, trunk at x = {motion['upper_body_x'][end]:.2f} m, "
+          f"{motion['upper_body_x'][end] - objectives['landing_mark_x_m']:.2f} m past the mark; "
+          f"trunk {motion['upper_body_angle'][end]:.0f} deg, knee {motion['knee_joint_angle'][end]:.0f} deg")
+    ta = activations["time"]
+    windows = [(contact - BEFORE_S, contact), (contact, contact + EARLY_S),
+               (contact + EARLY_S, CONTROLS_END_S)]
+    for muscle in LOWER_LIMB:
+        means = [mean_over(activations[muscle], ta, a, b) for a, b in windows]
+        print(f"  {muscle:5s} before / first 0.2 s / later: " +
+              " -> ".join(f"{m:.2f}" for m in means))
+    tf = forces["time"]
+    for joint in ("hip", "knee", "ankle"):
+        filtered = moving_mean(forces[f"{joint}_axial"], tf, FILTER_S)
+        found = peaks(filtered, tf, contact)
+        print(f"  {joint} axial, 30 ms mean: peaks " +
+              ", ".join(f"{v / 1000:.2f} kN at {time:.3f} s" for time, v in found))
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    run = pathlib.Path(sys.argv[1])
+    solutions = sorted(p for p in (run / "solutions").iterdir() if p.is_dir())
+    if not solutions:
+        sys.exit(f"summarise: no solutions in {run}/solutions (run `longjump-master report {run}`)")
+    for solution in solutions:
+        summarise(solution)
+
+
+if __name__ == "__main__":
+    main()
