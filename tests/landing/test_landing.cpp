@@ -245,17 +245,22 @@ TEST(Landing, IsBitIdenticalRunToRun) {
 // The floating window against the full pit over the whole landing, until the body rests: the
 // limp body trips, dives onto its arms 2 m on and slides 2 m more, over sand the window laid as
 // it followed. A landing in coarse sand is chaotic at the scale of a disk: J3 is a knee or hip
-// load on sand the feet have already stirred, and shifting the whole full pit by a third of a
-// disk moves it by up to a quarter (the floating window's pit moves it as much); where a body
-// slides to rest moves by a standard deviation of about 0.1 m. So a landing is compared on
-// `shifts` pits shifted by fractions of a disk diameter, in both modes: J1 within 2 cm on every
-// pit, the mean J3 within 10 %, and the mean resting place of the centre of mass within three
-// standard errors of the two means' difference (from both modes' own scatter; at least 5 cm).
+// load on sand the feet have already stirred, and shifting the whole pit by a fraction of a disk
+// moves it by a standard deviation of 7-8 % (in either mode); where a body slides to rest moves
+// by a standard deviation of about 0.1 m. So a landing is compared on `shifts` pits shifted by
+// fractions of a disk diameter, in both modes: J1 within 2 cm on every pit, and the means of J3
+// and of the centre of mass's resting place each within three standard errors of the two means'
+// difference (from both modes' own scatter), and at least within 10 % (J3) or 5 cm (rest). A
+// fixed 10 % on six pits (2.4 standard errors) failed a run of the five genomes by chance about
+// once in twelve: genome 3 of the long check gave +11.6 % on six pits, and +6.0 % (1.9 standard
+// errors) on twelve, where the hip's mean filtered load over 0.7-2 s in the two modes is never
+// more than 2.5 standard errors apart, with both signs.
 // A window that laid its sand wrong (a gap, a step, a frozen face in the way, sand taken from
-// under the body) would stop or trip the slide elsewhere.
+// under the body) would stop or trip the slide elsewhere, or load the joints differently.
 struct Landings {
   std::vector<Outcome> runs;
   std::vector<double> rest_x_m;  // the centre of mass at the end
+  std::vector<double> J3_N;
   double mean_J3_N = 0, mean_rest_x_m = 0;
   double particle_steps = 0;
 };
@@ -278,7 +283,8 @@ Landings land_on_shifted_pits(const PitSetup& setup, const Controls& controls, i
     trace.frame_interval_s = 1e9;  // the body's trace only (and the first and last frames)
     out.runs.push_back(simulate_landing(setup.body, shifted, controls, &trace));
     out.rest_x_m.push_back(trace.body.com_m.empty() ? 0.0 : trace.body.com_m.back().x);
-    out.mean_J3_N += out.runs.back().peak_joint_load_N / shifts;
+    out.J3_N.push_back(out.runs.back().peak_joint_load_N);
+    out.mean_J3_N += out.J3_N.back() / shifts;
     out.mean_rest_x_m += out.rest_x_m.back() / shifts;
     out.particle_steps += static_cast<double>(out.runs.back().particle_steps);
   }
@@ -300,27 +306,31 @@ void expect_floating_matches_full(const Controls& controls, const std::string& n
         name.c_str(), k, a.distance_m, a.peak_joint_load_N, f.rest_x_m[i], b.distance_m,
         b.peak_joint_load_N, p.rest_x_m[i]);
   }
-  const double standard_error = std::sqrt((sample_variance(f.rest_x_m, f.mean_rest_x_m) +
-                                           sample_variance(p.rest_x_m, p.mean_rest_x_m)) /
-                                          static_cast<double>(shifts));
-  const double tolerance = std::max(0.05, 3 * standard_error);
+  const double n = static_cast<double>(shifts);
+  const double rest_se = std::sqrt((sample_variance(f.rest_x_m, f.mean_rest_x_m) +
+                                    sample_variance(p.rest_x_m, p.mean_rest_x_m)) /
+                                   n);
+  const double j3_se =
+      std::sqrt((sample_variance(f.J3_N, f.mean_J3_N) + sample_variance(p.J3_N, p.mean_J3_N)) / n);
   // What the window saves (printed, not tested: it follows from the particle counts; bench/).
   const double cost_ratio = p.particle_steps / f.particle_steps;
   std::printf(
-      "%s: mean J3 floating %.0f N, full %.0f N (%+.1f %%); mean rest floating %.3f m, full "
-      "%.3f m (standard error of the difference %.3f m); particle-steps full / floating %.2f\n",
-      name.c_str(), f.mean_J3_N, p.mean_J3_N, 100 * (f.mean_J3_N / p.mean_J3_N - 1),
-      f.mean_rest_x_m, p.mean_rest_x_m, standard_error, cost_ratio);
+      "%s: mean J3 floating %.0f N, full %.0f N (%+.1f %%, standard error of the difference %.0f "
+      "N); mean rest floating %.3f m, full %.3f m (standard error of the difference %.3f m); "
+      "particle-steps full / floating %.2f\n",
+      name.c_str(), f.mean_J3_N, p.mean_J3_N, 100 * (f.mean_J3_N / p.mean_J3_N - 1), j3_se,
+      f.mean_rest_x_m, p.mean_rest_x_m, rest_se, cost_ratio);
   testing::Test::RecordProperty(name + "_cost_ratio", std::to_string(cost_ratio));
-  EXPECT_NEAR(f.mean_J3_N, p.mean_J3_N, 0.10 * p.mean_J3_N);
-  EXPECT_NEAR(f.mean_rest_x_m, p.mean_rest_x_m, tolerance);
+  EXPECT_NEAR(f.mean_J3_N, p.mean_J3_N, std::max(0.10 * p.mean_J3_N, 3 * j3_se));
+  EXPECT_NEAR(f.mean_rest_x_m, p.mean_rest_x_m, std::max(0.05, 3 * rest_se));
 }
 
 TEST(Landing, FloatingWindowMatchesTheFullPitOnTheZeroActivationJump) {
   expect_floating_matches_full(constant_controls(floating().body, 0.0), "zero activation", 3);
 }
 
-// Five random genomes (seeded), each on six shifted pits: the long variant of the check above.
+// Five random genomes (seeded), each on twelve shifted pits: the long variant of the check above
+// (on twelve, three standard errors of J3's difference are about 10 %).
 TEST(LandingLong, FloatingWindowMatchesTheFullPitOnRandomGenomes) {
   const ProblemInfo info = problem_info(floating().config);
   Rng rng(2026, 12);
@@ -330,7 +340,7 @@ TEST(LandingLong, FloatingWindowMatchesTheFullPitOnRandomGenomes) {
     SCOPED_TRACE("genome " + std::to_string(g));
     expect_floating_matches_full(
         controls_from_genes(floating().body, decode_unit_genes(bits, info.layout)),
-        "genome " + std::to_string(g), 6);
+        "genome " + std::to_string(g), 12);
   }
 }
 
