@@ -272,23 +272,38 @@ Impact impact(const SandModel& model, double radius_m, double density_ratio, dou
   return out;
 }
 
-Drag plate_drag(const SandModel& model, double speed_mps, double depth_m) {
-  constexpr double kRadius = 0.01, kAbove = 0.1, kLower_mps = 0.2, kDistance = 0.3;
-  dem::DemWorld world = block_world(model, 1.6);
+Drag plate_drag(const SandModel& model, double speed_mps, double depth_m, double distance_m,
+                double x0_m) {
+  constexpr double kRadius = 0.01, kAbove = 0.1, kLower_mps = 0.2;
+  dem::DemWorld world = block_world(model, x0_m + distance_m + 0.7);
+  // The heap: the highest disk top within 0.5 m ahead of where the plate stops, at the end,
+  // above the highest there before it came.
+  const double front = x0_m + distance_m + kRadius;
+  const auto top_ahead = [&] {
+    double top = -model.depth_m();
+    const dem::Particles& p = world.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.x[i] > front && p.x[i] < front + 0.5) top = std::max(top, p.y[i] + p.radius[i]);
+    }
+    return top;
+  };
+  const double surface = top_ahead();
   const double length = depth_m + kAbove - 2 * kRadius;
-  const double y = -depth_m + kRadius + 0.5 * length, x0 = 0.6;
+  const double y = -depth_m + kRadius + 0.5 * length;
   const double lowering = (depth_m + 0.005) / kLower_mps;
-  const double duration = lowering + kDistance / speed_mps;
+  const double duration = lowering + distance_m / speed_mps;
   constexpr double kUp = std::numbers::pi / 2;
   const std::vector<Sample> samples = run_intruder(
-      model, world, {length, kRadius}, {}, duration, 0.02 * kDistance / speed_mps,
+      model, world, {length, kRadius}, {}, duration, 0.02 * distance_m / speed_mps,
       [&](double t) {
         if (t < lowering)
-          return RigidState{x0, y + depth_m + 0.005 - kLower_mps * t, kUp, 0, -kLower_mps, 0};
-        return RigidState{x0 + speed_mps * (t - lowering), y, kUp, speed_mps, 0, 0};
+          return RigidState{x0_m, y + depth_m + 0.005 - kLower_mps * t, kUp, 0, -kLower_mps, 0};
+        return RigidState{x0_m + speed_mps * (t - lowering), y, kUp, speed_mps, 0, 0};
       },
       0, 0, model.body.width_scale);
-  return mean_drag(samples, lowering + 0.5 * kDistance / speed_mps);
+  Drag out = mean_drag(samples, lowering + 0.5 * distance_m / speed_mps);
+  out.heap_m = top_ahead() - surface;
+  return out;
 }
 
 Drag capsule_drag(const SandModel& model, double speed_mps, double depth_m, double length_m,

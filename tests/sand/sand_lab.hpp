@@ -103,12 +103,17 @@ Impact impact(const SandModel& model, double radius_m, double density_ratio, dou
               double x_m);
 
 /// A vertical plate (a capsule of radius 1 cm standing from `depth_m` below the surface to 10 cm
-/// above it) lowered at 0.2 m/s, then dragged along x at `speed_mps` for 0.3 m: its mean drag and
-/// lift (body-scaled) over the last half of the drag.
+/// above it, at x0_m) lowered at 0.2 m/s, then dragged along x at `speed_mps` for `distance_m`:
+/// its mean drag and lift (body-scaled) over the last half of the drag, and the heap it pushes:
+/// how far the highest disk top within 0.5 m ahead of where it stops rises above the highest
+/// there before. In a slab the sand a plate sweeps cannot flow round it, so the heap grows with
+/// the distance dragged.
 struct Drag {
   double drag_N = 0, lift_N = 0;
+  double heap_m = 0;  // plate_drag only
 };
-Drag plate_drag(const SandModel& model, double speed_mps, double depth_m);
+Drag plate_drag(const SandModel& model, double speed_mps, double depth_m, double distance_m = 0.3,
+                double x0_m = 0.6);
 /// A lying capsule (axis along x, `length_m`, radius `radius_m`) lowered until its bottom is
 /// `depth_m` below the surface, then dragged along x at `speed_mps` (over 0.4 to 1.6 m).
 Drag capsule_drag(const SandModel& model, double speed_mps, double depth_m, double length_m,

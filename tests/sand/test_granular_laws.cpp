@@ -290,9 +290,14 @@ TEST(GranularLaws, ImpactForceFollowsKatsuragiDurian) {
 // pressure, wall friction raising it; Albert, Pfeifer, Barabasi & Schiffer 1999, PRL 82, 205,
 // drag ~ gamma h^2 w). Depths of 10-20 cm: 5-10 disks.
 //
-// Not met: K = 7.6-12.2 against 3.2-6.4 at phi 31.5 deg, growing as h^1.25 (elastic bed: 7.5-10.9,
-// h^1.38); speed-independent within 15 % at two of three depths: a resistance that does not
-// vanish with depth is added to the passive wedge's.
+// Not met: K = 8.2-12.7 against 3.2-6.4 at phi 31.5 deg, growing as h^1.42 (one position: with
+// the block's end wall 2e-16 m further on, it gave 7.6-12.2 and h^1.25; elastic bed: 7.5-10.9,
+// h^1.38); speed-independent within 15 % at every depth (3-8 %). What is added to the passive
+// wedge is the heap the plate pushes: in a slab the swept sand cannot flow round it, so after
+// 0.15-0.3 m of drag it stands 0.09-0.14 m above the surface at h = 0.1 m, 0.08-0.13 m at 0.2 m,
+// a surcharge that counts most at small h. A smooth plate (friction 0) gives K = 9.1, 6.7 and
+// 6.0 at h = 0.1, 0.15 and 0.2 m (the rough one 12.2-7.6); over its first 0.1 m, before the heap
+// grows, K is Rankine's (the test below).
 TEST(GranularLaws, DISABLED_SlowDragIsPassiveEarthPressure) {
   const double w = 0.3, gamma = unit_weight_N_m3(), phi = measured_phi_deg() * kDeg;
   std::vector<double> h, F;
@@ -312,6 +317,68 @@ TEST(GranularLaws, DISABLED_SlowDragIsPassiveEarthPressure) {
   std::printf("slow drag ~ h^%.2f\n", exponent);
   testing::Test::RecordProperty("depth_exponent", std::to_string(exponent));
   EXPECT_NEAR(exponent, 2.0, 0.3);
+}
+
+// Slow drag at its onset, where Rankine's theory holds. A smooth vertical plate (friction 0)
+// pushed into level sand meets the passive earth pressure: a drag of 1/2 K_p gamma h^2 w with
+// K_p = tan^2(45 + phi/2) (Rankine; for a smooth wall and a level backfill the lower and upper
+// bounds of plasticity coincide on it), once it has moved far enough to bring the wedge ahead to
+// failure (a few per cent of h in loose sand; Clough & Duncan 1991, in Foundation Engineering
+// Handbook, 2nd ed., ch. 6). In a slab the swept sand cannot flow round the plate as it flows
+// round Albert's rod: it piles into a heap ahead, a surcharge that grows with the distance dragged
+// (0.3 m at h = 0.1 m: a heap 0.14 m high; drag K about twice its value over the first 0.1 m). So
+// the onset is judged: the mean over the plate's 5-10 cm of travel, at h = 0.2 m (10 disks; at
+// 0.15 m the heap is already up to half of h), averaged over positions along the bed. K between K_p
+// and 2 K_p: the upper bound allows the heap, counted as extra depth, up to 0.4 h ((1.4)^2 = 2),
+// which is checked on the mean (a heap's top is one disk: single positions scatter by a disk).
+struct Onset {
+  double K = 0, heap_m = 0;  // means over the positions
+};
+Onset slow_drag_onset(double speed_mps, int positions) {
+  static const SandModel smooth = lab::sand_model("sand { body_friction: 0 }");
+  constexpr double kDepth = 0.2, kWidth = 0.3;
+  const double gamma = unit_weight_N_m3();
+  Onset out;
+  for (int k = 0; k < positions; ++k) {
+    // Positions 0.23 m apart, a second set halfway between them beyond six.
+    const double x0 = 0.6 + 0.23 * (k % 6) + 0.115 * (k / 6);
+    const lab::Drag d = lab::plate_drag(smooth, speed_mps, kDepth, 0.1, x0);
+    const double K = d.drag_N / (0.5 * gamma * kDepth * kDepth * kWidth);
+    std::printf("slow drag onset %.1f m/s, position %d: %.1f N, K %.2f, heap %.3f m\n", speed_mps,
+                k, d.drag_N, K, d.heap_m);
+    out.K += K / positions;
+    out.heap_m += d.heap_m / positions;
+  }
+  std::printf("slow drag onset %.1f m/s over %d positions: K %.2f, heap %.3f m\n", speed_mps,
+              positions, out.K, out.heap_m);
+  return out;
+}
+void expect_slow_drag_onset(const std::vector<double>& speeds, int positions) {
+  const double phi = measured_phi_deg() * kDeg;
+  for (const double speed : speeds) {
+    const Onset o = slow_drag_onset(speed, positions);
+    std::printf("K_p %.2f\n", k_p(phi));
+    testing::Test::RecordProperty("onset_K_" + std::to_string(std::lround(100 * speed)) + "cm_s",
+                                  std::to_string(o.K));
+    EXPECT_LE(o.heap_m, 0.4 * 0.2) << speed << " m/s";
+    EXPECT_GE(o.K, k_p(phi)) << speed << " m/s";
+    EXPECT_LE(o.K, 2 * k_p(phi)) << speed << " m/s";
+  }
+}
+TEST(GranularLaws, SlowDragAtItsOnsetIsRankinesPassivePressure) {
+  expect_slow_drag_onset({0.1}, 3);
+}
+TEST(GranularLawsLong, SlowDragAtItsOnsetIsRankinesPassivePressure) {
+  expect_slow_drag_onset({0.1, 0.2}, 12);
+}
+// Quasi-static: the same drag at twice the speed, within 15 % (Albert et al. 1999). A single
+// position scatters by about 15 %; on twelve, the two means' difference by about 7 %.
+// Not met, narrowly: K 4.98 at 0.2 m/s against 4.26 at 0.1 m/s on twelve positions, 17 % (2.5
+// standard errors); on six, 4.92 against 4.13. Over a 0.3 m drag (DISABLED_SlowDragIsPassive...),
+// 3-14 %.
+TEST(GranularLawsLong, DISABLED_SlowDragAtItsOnsetIsTheSameAtTwiceTheSpeed) {
+  const double slow = slow_drag_onset(0.1, 12).K, fast = slow_drag_onset(0.2, 12).K;
+  EXPECT_NEAR(fast, slow, 0.15 * slow);
 }
 
 // Fast drag of a lying capsule (0.3 m long, radius 5 cm, 5 cm deep): beyond the quasi-static
