@@ -271,6 +271,13 @@ double sample_variance(const std::vector<double>& v, double mean) {
   return sum / static_cast<double>(v.size() - 1);
 }
 
+// The standard error of the difference of two means of samples of the same size.
+double standard_error_of_difference(const std::vector<double>& a, double mean_a,
+                                    const std::vector<double>& b, double mean_b) {
+  return std::sqrt((sample_variance(a, mean_a) + sample_variance(b, mean_b)) /
+                   static_cast<double>(a.size()));
+}
+
 Landings land_on_shifted_pits(const PitSetup& setup, const Controls& controls, int shifts) {
   Landings out;
   double diameter = 0;
@@ -306,12 +313,9 @@ void expect_floating_matches_full(const Controls& controls, const std::string& n
         name.c_str(), k, a.distance_m, a.peak_joint_load_N, f.rest_x_m[i], b.distance_m,
         b.peak_joint_load_N, p.rest_x_m[i]);
   }
-  const double n = static_cast<double>(shifts);
-  const double rest_se = std::sqrt((sample_variance(f.rest_x_m, f.mean_rest_x_m) +
-                                    sample_variance(p.rest_x_m, p.mean_rest_x_m)) /
-                                   n);
-  const double j3_se =
-      std::sqrt((sample_variance(f.J3_N, f.mean_J3_N) + sample_variance(p.J3_N, p.mean_J3_N)) / n);
+  const double rest_se =
+      standard_error_of_difference(f.rest_x_m, f.mean_rest_x_m, p.rest_x_m, p.mean_rest_x_m);
+  const double j3_se = standard_error_of_difference(f.J3_N, f.mean_J3_N, p.J3_N, p.mean_J3_N);
   // What the window saves (printed, not tested: it follows from the particle counts; bench/).
   const double cost_ratio = p.particle_steps / f.particle_steps;
   std::printf(

@@ -331,19 +331,20 @@ TEST(GranularLaws, DISABLED_SlowDragIsPassiveEarthPressure) {
 // 0.15 m the heap is already up to half of h), averaged over positions along the bed. K between K_p
 // and 2 K_p: the upper bound allows the heap, counted as extra depth, up to 0.4 h ((1.4)^2 = 2),
 // which is checked on the mean (a heap's top is one disk: single positions scatter by a disk).
+constexpr double kOnsetDepth_m = 0.2;  // 10 disks
 struct Onset {
   double K = 0, heap_m = 0;  // means over the positions
 };
 Onset slow_drag_onset(double speed_mps, int positions) {
   static const SandModel smooth = lab::sand_model("sand { body_friction: 0 }");
-  constexpr double kDepth = 0.2, kWidth = 0.3;
+  constexpr double kWidth = 0.3;
   const double gamma = unit_weight_N_m3();
   Onset out;
   for (int k = 0; k < positions; ++k) {
     // Positions 0.23 m apart, a second set halfway between them beyond six.
     const double x0 = 0.6 + 0.23 * (k % 6) + 0.115 * (k / 6);
-    const lab::Drag d = lab::plate_drag(smooth, speed_mps, kDepth, 0.1, x0);
-    const double K = d.drag_N / (0.5 * gamma * kDepth * kDepth * kWidth);
+    const lab::Drag d = lab::plate_drag(smooth, speed_mps, kOnsetDepth_m, 0.1, x0);
+    const double K = d.drag_N / (0.5 * gamma * kOnsetDepth_m * kOnsetDepth_m * kWidth);
     std::printf("slow drag onset %.1f m/s, position %d: %.1f N, K %.2f, heap %.3f m\n", speed_mps,
                 k, d.drag_N, K, d.heap_m);
     out.K += K / positions;
@@ -360,7 +361,7 @@ void expect_slow_drag_onset(const std::vector<double>& speeds, int positions) {
     std::printf("K_p %.2f\n", k_p(phi));
     testing::Test::RecordProperty("onset_K_" + std::to_string(std::lround(100 * speed)) + "cm_s",
                                   std::to_string(o.K));
-    EXPECT_LE(o.heap_m, 0.4 * 0.2) << speed << " m/s";
+    EXPECT_LE(o.heap_m, 0.4 * kOnsetDepth_m) << speed << " m/s";
     EXPECT_GE(o.K, k_p(phi)) << speed << " m/s";
     EXPECT_LE(o.K, 2 * k_p(phi)) << speed << " m/s";
   }
