@@ -214,8 +214,9 @@ TEST(Landing, BracedLandingNeitherBouncesNorFallsBehindItsHeels) {
   }
 }
 
-// Not met: the body ends 0.25-0.55 m past the first contact (0.8-1.5 m wanted), and on some
-// pits it is still rocking on its seat at 2 s; the heels have ploughed about 1 m.
+// Not met: the body ends 1.63, 0.52 and 0.67 m past the first contact on the three pits, a mean
+// of 0.94 m (0.8-1.5 m wanted: met), but on the first two it is still sliding at 2 s (0.25-0.55 m,
+// rocking on its seat, before the latching contact stopped pulling, 2026-12-23).
 TEST(Landing, DISABLED_BracedLandingComesToRestNearItsMark) {
   double mean_past_m = 0;
   for (const Braced& b : braced_landings()) {

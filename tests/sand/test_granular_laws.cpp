@@ -413,8 +413,9 @@ void expect_fast_drag(bool check_coefficient) {
 TEST(GranularLaws, FastDragGrowsAsSpeedSquaredWithLift) {
   expect_fast_drag(false);
 }
-// Not met by a little: C = 1.95-2.28 at 3-6 m/s (elastic bed: 2.03-2.32; the bow wave ahead of the
-// capsule is higher than its 5 cm immersed depth, which C's frontal area counts).
+// Not met by a little: C = 1.96-2.35 at 3-6 m/s (1.95-2.28 while the latching contact pulled;
+// elastic bed: 2.03-2.32; the bow wave ahead of the capsule is higher than its 5 cm immersed
+// depth, which C's frontal area counts).
 TEST(GranularLaws, DISABLED_FastDragCoefficientIsOneToTwo) {
   expect_fast_drag(true);
 }
@@ -439,7 +440,8 @@ void expect_sled(int positions) {
   }
 }
 // Not met, narrowly: on the latching bed it sinks 1.8-2.0 cm over four positions (at least 2 cm
-// wanted), stops after 1.13-1.27 m (met) and rebounds at 0.46-0.59 m/s (under 0.5 wanted). On the
+// wanted), stops after 1.23-1.31 m (met) and rebounds at 0.61-0.73 m/s (under 0.5 wanted; 0.46-0.59
+// before the latching contact stopped pulling, 2026-12-23: the pull had glued the bed). On the
 // elastic bed it sank 1.2 cm (1.5 with the plane-strain correction), rebounded at 0.68-0.72 m/s
 // and stopped after 1.45-1.55 m: the impact's first peak stopped it, its springs giving the
 // energy back (README, "What stops a flat trunk within a centimetre"), which neither a narrower

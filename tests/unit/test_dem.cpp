@@ -2,6 +2,7 @@
 // without dissipation, rolling and sliding on an incline, determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -102,6 +103,55 @@ TEST(Dem, LatchingSpringReboundsWithTheRootOfItsStiffnessRatio) {
         0.5 * std::numbers::pi * (std::sqrt(kMass / 1e4) + std::sqrt(kMass / (ratio * 1e4))) +
         plastic_m / e;
     EXPECT_NEAR(impact.contact_time_s, t_c, 0.02 * t_c) << "ratio " << ratio;
+  }
+}
+
+// The latch with its dashpot on top (the default sand's law): a cohesionless contact never pulls.
+// The rebound is checked against the law itself, m x'' = -max(0, f_spring(x, x_max) + c_n x'),
+// integrated here by classical RK4 at a thousandth of the contact's duration; and no step's
+// force on the disk may point into the floor. Unclipped, the dashpot braked the separating disk
+// to a stop inside its plastic overlap, where the spring is slack: it stayed there, stuck, and
+// every free pair's restitution was 0.
+double latching_dashpot_rebound(const ContactParams& p, double speed) {
+  const double k_1 = p.k_n_N_per_m, k_2 = p.unloading_stiffness_ratio * k_1;
+  const double c = p.damping_N_s_per_m(kMass);
+  double x = 0, v = speed, x_max = 0;  // overlap and its rate (approach positive)
+  const auto accel = [&](double xi, double vi) {
+    const double peak = std::max(x_max, xi);
+    const double spring =
+        std::max(0.0, std::min(k_1 * xi, k_2 * (xi - peak * (1.0 - k_1 / k_2))));
+    return -std::max(0.0, spring + c * vi) / kMass;
+  };
+  const double h = p.contact_duration_s(kMass) / 1000;
+  while (x >= 0) {
+    const double a1 = accel(x, v), x2 = x + 0.5 * h * v, v2 = v + 0.5 * h * a1;
+    const double a2 = accel(x2, v2), x3 = x + 0.5 * h * v2, v3 = v + 0.5 * h * a2;
+    const double a3 = accel(x3, v3), x4 = x + h * v3, v4 = v + h * a3;
+    const double a4 = accel(x4, v4);
+    x += h / 6 * (v + 2 * v2 + 2 * v3 + v4);
+    v += h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+    x_max = std::max(x_max, x);
+  }
+  return -v;
+}
+TEST(Dem, LatchingContactWithItsDashpotNeverPulls) {
+  for (const double restitution : {0.4, 0.7}) {
+    ContactParams p = params(restitution, 0.5);
+    p.unloading_stiffness_ratio = 6.25;
+    Particles particles;
+    particles.add(0.0, kRadius + 1e-4, kRadius, kMass);
+    particles.vy[0] = -1.0;
+    DemWorld world(p, 0.0, {kFloor}, particles);
+    double least_force_N = 0;
+    for (int i = 0; i < 100000 && world.particles().y[0] < kRadius + 2e-4; ++i) {
+      world.step(p.contact_duration_s(kMass) / 50);
+      least_force_N = std::min(least_force_N, world.particles().fy[0]);
+    }
+    const double expected = latching_dashpot_rebound(p, 1.0);
+    EXPECT_GT(expected, 0.05);
+    EXPECT_LT(expected, 1.0 / std::sqrt(6.25));  // the dashpot takes some of the spring's 0.4
+    EXPECT_NEAR(world.particles().vy[0], expected, 0.02 * expected) << restitution;
+    EXPECT_GE(least_force_N, 0.0) << restitution;
   }
 }
 

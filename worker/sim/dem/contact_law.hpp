@@ -16,6 +16,10 @@
 // A free pair without a dashpot separates with e = sqrt(k_n / k_2): the loss does not depend on
 // the rate, as in sand's oedometer cycles (unloading several times stiffer than loading), where a
 // dashpot tuned at a grain's collision frequency hardly damps a bed compressed over milliseconds.
+// With the latch, spring and dashpot together never pull (f_n >= 0, as Walton & Braun's law and
+// cohesionless grains): from delta_0 down the spring is slack, and an unclipped dashpot would
+// brake a separating pair to a stop there, still overlapping, a viscous glue that took every
+// free pair's restitution to 0 (Dem.LatchingContactWithItsDashpotNeverPulls).
 // Rolling: the elastic-plastic spring-dashpot of Ai, Chen, Rotter & Ooi 2011 (Powder Technol.
 // 206, 269), on the pair's relative rotation: k_r = k_t r*^2, capped at mu_r r* f_n, with the
 // rolling radius r* = r_i r_j / (r_i + r_j). It is objective (a pair turning rigidly together
