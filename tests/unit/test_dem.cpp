@@ -118,8 +118,7 @@ double latching_dashpot_rebound(const ContactParams& p, double speed) {
   double x = 0, v = speed, x_max = 0;  // overlap and its rate (approach positive)
   const auto accel = [&](double xi, double vi) {
     const double peak = std::max(x_max, xi);
-    const double spring =
-        std::max(0.0, std::min(k_1 * xi, k_2 * (xi - peak * (1.0 - k_1 / k_2))));
+    const double spring = std::max(0.0, std::min(k_1 * xi, k_2 * (xi - peak * (1.0 - k_1 / k_2))));
     return -std::max(0.0, spring + c * vi) / kMass;
   };
   const double h = p.contact_duration_s(kMass) / 1000;
