@@ -185,7 +185,7 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!sand->has_friction()) sand->set_friction(0.5);
   if (!sand->has_rolling_friction()) sand->set_rolling_friction(0.35);
   if (!sand->has_pour_friction()) sand->set_pour_friction(0.5);
-  if (!sand->has_steps_per_contact()) sand->set_steps_per_contact(20);
+  if (!sand->has_steps_per_contact()) sand->set_steps_per_contact(10);
   if (!sand->has_pit_depth_m()) sand->set_pit_depth_m(0.3);
   if (!sand->has_pit_start_m()) sand->set_pit_start_m(2.5);
   if (!sand->has_pit_length_m()) sand->set_pit_length_m(9.0);

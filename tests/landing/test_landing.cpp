@@ -214,9 +214,10 @@ TEST(Landing, BracedLandingNeitherBouncesNorFallsBehindItsHeels) {
   }
 }
 
-// Not met: the body ends 1.63, 0.52 and 0.67 m past the first contact on the three pits, a mean
-// of 0.94 m (0.8-1.5 m wanted: met), but on the first two it is still sliding at 2 s (0.25-0.55 m,
-// rocking on its seat, before the latching contact stopped pulling, 2026-12-23).
+// Not met: the body ends 0.35, 0.65 and 0.82 m past the first contact on the three pits, a mean
+// of 0.60 m, and on the first it is still sliding at 2 s. Chaotic between its two endings: the
+// same pits gave 0.25-0.55 m (rocking on its seat) before the latching contact stopped pulling,
+// and 0.52-1.63 m (a mean of 0.94) after it, at the sand's former step of t_c / 20 (2026-12-23).
 TEST(Landing, DISABLED_BracedLandingComesToRestNearItsMark) {
   double mean_past_m = 0;
   for (const Braced& b : braced_landings()) {

@@ -62,7 +62,7 @@ Flanks collapse(std::uint64_t seed) {
   const double floor_y = -kHeight;
   std::vector<Wall> walls = {{0, floor_y, 0, 1}, {0, 0, 1, 0}, {kWidth, 0, -1, 0}};
   DemWorld world(spec.contact, spec.gravity_mps2, walls, column.particles);
-  const double dt = bed_time_step_s(spec);
+  const double dt = sand.dt_s;  // the landings' step (the pour took the bed's own)
   const auto limit = static_cast<std::uint64_t>(kTimeLimit / dt);
   double opened = 0;
   bool at_rest = false;
@@ -138,8 +138,8 @@ void expect_angle_of_repose(const std::vector<std::uint64_t>& seeds) {
 }
 
 // Not met since the rolling resistance acts on the pair's relative rotation (issue 8): flanks of
-// 24.4 deg (two columns; 25.2 on the latching bed, the default since 2026-12-22, and 23.2 since
-// its contacts stopped pulling, 2026-12-23), against 31.0
+// 24.4 deg (two columns; 25.2 on the latching bed, the default since 2026-12-22, and 22.9 since
+// its contacts stopped pulling and the step became t_c / 10, 2026-12-23), against 31.0
 // deg with the old law on each disk's own rotation. That law made the bed's peak friction angle
 // 40 deg and its bearing 4-10 times sand's; the new one gives sand's peak friction angle
 // (tests/sand/test_granular_laws.cpp) but 2-D disks under it still roll in clusters, which an

@@ -218,8 +218,8 @@ void expect_uehara_scaling(int positions, bool check_density) {
   }
 }
 // Met on the latching bed: d ~ H^0.34 over 2 positions, H^0.31 over 5 (the elastic bed: H^0.35
-// over 2 but H^0.42 over 5). Not met: d ~ rho^0.62-0.67 over density ratios 0.5-4 (0.5 +- 0.1;
-// elastic 0.69-0.77):
+// over 2 but H^0.42 over 5). Not met: d ~ rho^0.62-0.67 over density ratios 0.5-4, 0.64 with the
+// step of t_c / 10 (0.5 +- 0.1; elastic 0.69-0.77):
 // the denser and faster disks reach 5-8 cm, 2.5-4 disk diameters, where the bed's resistance
 // grows with depth more slowly than sand's at first, then faster.
 TEST(GranularLaws, ImpactDepthScalesAsTheCubeRootOfTheDrop) {
@@ -386,26 +386,39 @@ TEST(GranularLawsLong, DISABLED_SlowDragAtItsOnsetIsTheSameAtTwiceTheSpeed) {
 // drag F_0 (at 0.2 m/s), F - F_0 grows as v^2 (exponent 2 within 20 %) with a coefficient
 // C = (F - F_0) / (rho v^2 h w) of 1-2 (inertial drag in granular media, e.g. Takehara, Fujimoto
 // & Okumura 2010, EPL 92, 44003; Katsuragi & Durian 2007), and the lift points up (Ding, Gravish
-// & Goldman 2011, PRL 106, 028001).
+// & Goldman 2011, PRL 106, 028001). One run is chaotic at the disk scale: on one bed the exponent
+// scatters by about 0.2 from bed to bed (beds poured from seeds 1-3: 1.53, 2.03, 1.74), so the
+// law is judged on the mean drag over three beds.
 void expect_fast_drag(bool check_coefficient) {
   constexpr double kDepth = 0.05, kLength = 0.3, kRadius = 0.05, kWidth = 0.3;
-  const double rho = lab::bulk_density_kg_m3(default_sand());
-  const double f0 = lab::capsule_drag(default_sand(), 0.2, kDepth, kLength, kRadius).drag_N;
-  std::vector<double> v, dF;
-  for (const double speed : {3.0, 4.5, 6.0}) {
-    const lab::Drag d = lab::capsule_drag(default_sand(), speed, kDepth, kLength, kRadius);
-    const double C = (d.drag_N - f0) / (rho * speed * speed * kDepth * kWidth);
-    std::printf("fast drag %.1f m/s: drag %.0f N (quasi-static %.0f N), lift %.0f N, C %.2f\n",
-                speed, d.drag_N, f0, d.lift_N, C);
-    EXPECT_GT(d.lift_N, 0) << speed;
-    if (check_coefficient) {
-      EXPECT_GE(C, 1.0) << speed;
-      EXPECT_LE(C, 2.0) << speed;
+  constexpr int kBeds = 3;
+  const std::vector<double> speeds = {3.0, 4.5, 6.0};
+  std::vector<double> dF(speeds.size(), 0.0);
+  double rho = 0;
+  for (int bed = 1; bed <= kBeds; ++bed) {
+    const SandModel poured =
+        bed == 1 ? default_sand()
+                 : lab::sand_model("sand { bed_seed: " + std::to_string(bed) + " }");
+    rho += lab::bulk_density_kg_m3(poured) / kBeds;
+    const double f0 = lab::capsule_drag(poured, 0.2, kDepth, kLength, kRadius).drag_N;
+    for (std::size_t k = 0; k < speeds.size(); ++k) {
+      const lab::Drag d = lab::capsule_drag(poured, speeds[k], kDepth, kLength, kRadius);
+      std::printf("fast drag, bed %d, %.1f m/s: drag %.0f N (quasi-static %.0f N), lift %.0f N\n",
+                  bed, speeds[k], d.drag_N, f0, d.lift_N);
+      EXPECT_GT(d.lift_N, 0) << "bed " << bed << ", " << speeds[k] << " m/s";
+      dF[k] += (d.drag_N - f0) / kBeds;
     }
-    v.push_back(speed);
-    dF.push_back(d.drag_N - f0);
   }
-  const double exponent = log_slope(v, dF);
+  for (std::size_t k = 0; k < speeds.size(); ++k) {
+    const double C = dF[k] / (rho * speeds[k] * speeds[k] * kDepth * kWidth);
+    std::printf("fast drag %.1f m/s, mean of %d beds: F - F0 %.0f N, C %.2f\n", speeds[k], kBeds,
+                dF[k], C);
+    if (check_coefficient) {
+      EXPECT_GE(C, 1.0) << speeds[k];
+      EXPECT_LE(C, 2.0) << speeds[k];
+    }
+  }
+  const double exponent = log_slope(speeds, dF);
   std::printf("fast drag - F0 ~ v^%.2f\n", exponent);
   testing::Test::RecordProperty("speed_exponent", std::to_string(exponent));
   EXPECT_NEAR(exponent, 2.0, 0.4);
@@ -413,9 +426,10 @@ void expect_fast_drag(bool check_coefficient) {
 TEST(GranularLaws, FastDragGrowsAsSpeedSquaredWithLift) {
   expect_fast_drag(false);
 }
-// Not met by a little: C = 1.96-2.35 at 3-6 m/s (1.95-2.28 while the latching contact pulled;
-// elastic bed: 2.03-2.32; the bow wave ahead of the capsule is higher than its 5 cm immersed
-// depth, which C's frontal area counts).
+// Not met by a little: on the mean of three beds C = 2.34, 1.96 and 1.99 at 3, 4.5 and 6 m/s
+// (one bed: 1.96-2.35, and 1.95-2.28 while the latching contact pulled; elastic bed: 2.03-2.32;
+// the bow wave ahead of the capsule is higher than its 5 cm immersed depth, which C's frontal
+// area counts).
 TEST(GranularLaws, DISABLED_FastDragCoefficientIsOneToTwo) {
   expect_fast_drag(true);
 }
@@ -440,7 +454,7 @@ void expect_sled(int positions) {
   }
 }
 // Not met, narrowly: on the latching bed it sinks 1.8-2.0 cm over four positions (at least 2 cm
-// wanted), stops after 1.23-1.31 m (met) and rebounds at 0.61-0.73 m/s (under 0.5 wanted; 0.46-0.59
+// wanted), stops after 1.20-1.39 m (met) and rebounds at 0.60-0.70 m/s (under 0.5 wanted; 0.46-0.59
 // before the latching contact stopped pulling, 2026-12-23: the pull had glued the bed). On the
 // elastic bed it sank 1.2 cm (1.5 with the plane-strain correction), rebounded at 0.68-0.72 m/s
 // and stopped after 1.45-1.55 m: the impact's first peak stopped it, its springs giving the
@@ -488,8 +502,9 @@ void expect_fast_plate(const std::vector<double>& xs) {
     EXPECT_LE(p, bound) << v << " m/s";
   }
 }
-// Not met. On the latching bed, at 4 m/s, by 1 %: a mean of 439 kPa over 3 positions against at
-// most 435 (phi_0 0.780, q_qs 70 kPa); at 1 m/s, by far: 247 kPa against at most 93. On the elastic
+// Not met at 1 m/s: 244 kPa over 3 positions against at most 89 (phi_0 0.780, q_qs 66 kPa); met
+// at 4 m/s, narrowly: 426 kPa against at most 430 (2026-12-23, the contact that never pulls and
+// the step of t_c / 10; 439 against 435 before). On the elastic
 // bed at 4 m/s it was 1480 kPa over 3 positions (1530 over 7), against at most 370 kPa (phi_0
 // 0.770, q_qs 61 kPa); at 1 m/s 157 kPa (180 over 7; single positions 100-540) against at most 80.
 // The excess grows with the plate's speed and depth and with the contacts' stiffness (k_n 3e5 N/m:

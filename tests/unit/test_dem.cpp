@@ -154,6 +154,24 @@ TEST(Dem, LatchingContactWithItsDashpotNeverPulls) {
   }
 }
 
+// Why the default step can be t_c / 10 (docs/model.md): the latching contact's rebound does not
+// drift with the step. From 50 steps a contact down to 8 it scatters within 3 % (where the step
+// meets the point the force reaches zero), with no trend, while the elastic spring's falls
+// steadily, by 5 % at 10 steps and 8 % at 8 (its restitution is the dashpot's, which the step
+// resolves).
+TEST(Dem, LatchingContactReboundDoesNotDependOnTheStep) {
+  ContactParams p = params(0.4, 0.5);
+  p.unloading_stiffness_ratio = 6.25;
+  const double t_c = p.contact_duration_s(kMass);
+  const double fine = bounce(p, 1.0, t_c / 50).rebound_speed;
+  for (const double steps : {20.0, 15.0, 12.0, 10.0, 8.0})
+    EXPECT_NEAR(bounce(p, 1.0, t_c / steps).rebound_speed, fine, 0.03 * fine) << steps;
+  const ContactParams elastic = params(0.4, 0.5);
+  const double t_e = elastic.contact_duration_s(kMass);
+  const double elastic_fine = bounce(elastic, 1.0, t_e / 50).rebound_speed;
+  EXPECT_LT(bounce(elastic, 1.0, t_e / 8).rebound_speed, 0.95 * elastic_fine);
+}
+
 // Without the latch (ratio 1) the law is the elastic one bit for bit: the same bounce.
 TEST(Dem, LatchingSpringOfRatioOneIsTheElasticSpring) {
   ContactParams latched = params(0.5, 0.5);
