@@ -81,9 +81,9 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   const double t_disks = m.contact.contact_duration_s(light / 2);
   const double t_body = body_law.contact_duration_s(light);
   m.dt_s = std::min(t_disks, t_body) / c.steps_per_contact();
-  // The bed is poured and settled at its own finer step (0: t_c / 20 of the lightest pair,
-  // dem::bed_time_step_s), once per config: the pit's settled state is the same however finely
-  // the landings are stepped.
+  // The bed is poured and settled at its own step, t_c / 20 of the lightest pair (0:
+  // dem::bed_time_step_s), once per config: the pit's settled state does not depend on the
+  // landings' step.
   spec.dt_s = 0;
   m.bed_spec = spec;
   if (!(spec.length_m > 4 * spec.max_radius_m && spec.depth_m > 4 * spec.max_radius_m)) {
