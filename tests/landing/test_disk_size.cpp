@@ -83,7 +83,9 @@ TEST(DiskSize, DefaultJ1IsWithinTwoCentimetresOfSmallerDisks) {
 // J3 and the resting place are converged only below the default size: disks two thirds and half
 // the default agree with each other (J3 within 5 %, the centre of mass at rest within 0.1 m),
 // while the default's J3 is 12 % higher and its limp body rests 0.5 m farther (bench/RESULTS.md,
-// "Disk-size convergence").
+// "Disk-size convergence"). On the model of 2026-12-23 (the latching contact that never pulls,
+// the step of t_c / 10) the rest fails: the two finer sizes rest 0.146 m apart (1.8 standard
+// errors of the difference over three pits each), while J1 and J3 pass.
 TEST(DiskSizeLong, DefaultJ1IsWithinTwoCentimetresOfTheFinest) {
   const Landed at_default = mean_landing(kDefault, 3);
   const Landed two_thirds = mean_landing(kTwoThirds, 3);
