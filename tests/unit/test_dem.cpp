@@ -32,6 +32,7 @@ const Wall kFloor{0, 0, 0, 1};
 struct Impact {
   double rebound_speed = 0;
   double contact_time_s = 0;
+  double least_force_N = 0;  // the most negative vertical force on the disk at any step
 };
 
 // A disk hits the floor at `speed` without gravity; returns the rebound speed and how long the
@@ -46,6 +47,7 @@ Impact bounce(const ContactParams& p, double speed, double dt) {
   double t = 0, gap = world.particles().y[0] - kRadius, t_in = -1;
   for (int i = 0; i < 100000; ++i) {
     world.step(dt);
+    out.least_force_N = std::min(out.least_force_N, world.particles().fy[0]);
     const double new_gap = world.particles().y[0] - kRadius;
     const double crossing = t + dt * gap / (gap - new_gap);
     t += dt;
@@ -137,20 +139,12 @@ TEST(Dem, LatchingContactWithItsDashpotNeverPulls) {
   for (const double restitution : {0.4, 0.7}) {
     ContactParams p = params(restitution, 0.5);
     p.unloading_stiffness_ratio = 6.25;
-    Particles particles;
-    particles.add(0.0, kRadius + 1e-4, kRadius, kMass);
-    particles.vy[0] = -1.0;
-    DemWorld world(p, 0.0, {kFloor}, particles);
-    double least_force_N = 0;
-    for (int i = 0; i < 100000 && world.particles().y[0] < kRadius + 2e-4; ++i) {
-      world.step(p.contact_duration_s(kMass) / 50);
-      least_force_N = std::min(least_force_N, world.particles().fy[0]);
-    }
+    const Impact impact = bounce(p, 1.0, p.contact_duration_s(kMass) / 50);
     const double expected = latching_dashpot_rebound(p, 1.0);
     EXPECT_GT(expected, 0.05);
     EXPECT_LT(expected, 1.0 / std::sqrt(6.25));  // the dashpot takes some of the spring's 0.4
-    EXPECT_NEAR(world.particles().vy[0], expected, 0.02 * expected) << restitution;
-    EXPECT_GE(least_force_N, 0.0) << restitution;
+    EXPECT_NEAR(impact.rebound_speed, expected, 0.02 * expected) << restitution;
+    EXPECT_GE(impact.least_force_N, 0.0) << restitution;
   }
 }
 

@@ -86,13 +86,15 @@ inline ContactForce contact_force(const ContactParams& p, double zeta, double sq
   // One square root serves both dashpots: c_t = c_n sqrt(k_t / k_n), the same damping ratio.
   const double sqrt_m_k_n = std::sqrt(m_star * p.k_n_N_per_m);
   const double c_n = 2.0 * zeta * sqrt_m_k_n;
-  double f_n = p.k_n_N_per_m * overlap + c_n * u_n;
+  double spring = p.k_n_N_per_m * overlap;
   if (peak_overlap_m != nullptr) {  // the latching spring, remembering its largest overlap
     *peak_overlap_m = std::max(*peak_overlap_m, overlap);
-    // Never a pull (contact_law.hpp): below the plastic overlap the spring is slack, and the
-    // dashpot alone would hold a separating pair back until it stopped, stuck, still overlapping.
-    f_n = std::max(0.0, latching_spring_N(p, overlap, *peak_overlap_m) + c_n * u_n);
+    spring = latching_spring_N(p, overlap, *peak_overlap_m);
   }
+  double f_n = spring + c_n * u_n;
+  // Never a pull with the latch (contact_law.hpp): below the plastic overlap the spring is slack,
+  // and the dashpot alone would hold a separating pair back until it stopped, still overlapping.
+  if (peak_overlap_m != nullptr) f_n = std::max(0.0, f_n);
   const double k_t = p.k_t_over_k_n * p.k_n_N_per_m;
   double& xi = c.tangential_spring_m;
   xi += u_t * dt;
