@@ -40,9 +40,8 @@ struct Body {
 // pair's rolling inertia, taken as 2 m* r*^2 (exact for two equal disks): then
 // sqrt(I k_r) = r*^2 sqrt(2 m* k_t), which `sqrt_m_k_t` (sqrt(m* k_t)) gives without another
 // square root. Returns the torque on i (j feels its opposite).
-inline double rolling_torque(const ContactParams& p, double f_n, const Body& i, const Body& j,
-                             double sqrt_m_k_t, double dt, double& theta) {
-  const double r = rolling_radius(i.radius, j.radius);
+inline double rolling_torque(const ContactParams& p, double f_n, double r, const Body& i,
+                             const Body& j, double sqrt_m_k_t, double dt, double& theta) {
   const double spin = i.omega - j.omega;
   theta += spin * dt;
   const double k_r = p.k_t_over_k_n * p.k_n_N_per_m * r * r;
@@ -57,9 +56,11 @@ inline double rolling_torque(const ContactParams& p, double f_n, const Body& i, 
 }
 
 // The latching spring's force at `overlap` below its largest overlap `peak` (contact_law.hpp:
-// Walton & Braun 1986).
-inline double latching_spring_N(const ContactParams& p, double overlap, double peak) {
-  const double plastic = peak * (1.0 - 1.0 / p.unloading_stiffness_ratio);
+// Walton & Braun 1986). `plastic_fraction` is 1 - 1 / p.unloading_stiffness_ratio, computed once
+// per world (a division per contact otherwise).
+inline double latching_spring_N(const ContactParams& p, double plastic_fraction, double overlap,
+                                double peak) {
+  const double plastic = peak * plastic_fraction;
   const double unloading = p.unloading_stiffness_ratio * p.k_n_N_per_m * (overlap - plastic);
   return std::max(0.0, std::min(p.k_n_N_per_m * overlap, unloading));
 }
@@ -73,23 +74,25 @@ struct ContactForce {
   double normal_N = 0;
 };
 
-// `zeta` is p.damping_ratio(), computed once per world: a log and a square root per contact
-// would cost a fifth of the force loop.
+// `zeta` is p.damping_ratio() and `plastic_fraction` the latch's, computed once per world; `pair`
+// the contact's own constants, computed when it became a candidate: a log, square roots and
+// divisions per contact would cost a large part of the force loop, which is bound by them.
 inline ContactForce contact_force(const ContactParams& p, double zeta, double sqrt_kt_ratio,
-                                  double nx, double ny, double overlap, double rel_x, double rel_y,
-                                  const Body& i, const Body& other, double m_star, double dt,
-                                  Contact& c, double* peak_overlap_m) {
+                                  double plastic_fraction, double nx, double ny, double overlap,
+                                  double rel_x, double rel_y, const Body& i, const Body& other,
+                                  const PairConstants& pair, double dt, Contact& c,
+                                  double* peak_overlap_m) {
   ContactForce out;
   const double tx = -ny, ty = nx;
   const double u_n = rel_x * nx + rel_y * ny;  // approach speed
   const double u_t = rel_x * tx + rel_y * ty;
   // One square root serves both dashpots: c_t = c_n sqrt(k_t / k_n), the same damping ratio.
-  const double sqrt_m_k_n = std::sqrt(m_star * p.k_n_N_per_m);
+  const double sqrt_m_k_n = pair.sqrt_m_k_n;
   const double c_n = 2.0 * zeta * sqrt_m_k_n;
   double spring = p.k_n_N_per_m * overlap;
   if (peak_overlap_m != nullptr) {  // the latching spring, remembering its largest overlap
     *peak_overlap_m = std::max(*peak_overlap_m, overlap);
-    spring = latching_spring_N(p, overlap, *peak_overlap_m);
+    spring = latching_spring_N(p, plastic_fraction, overlap, *peak_overlap_m);
   }
   double f_n = spring + c_n * u_n;
   // Never a pull with the latch (contact_law.hpp): below the plastic overlap the spring is slack,
@@ -111,7 +114,8 @@ inline ContactForce contact_force(const ContactParams& p, double zeta, double sq
   out.torque_other = other.radius * f_t;
   if (p.rolling_friction > 0) {
     const double sqrt_m_k_t = sqrt_m_k_n * sqrt_kt_ratio;
-    const double m_r = rolling_torque(p, f_n, i, other, sqrt_m_k_t, dt, c.rolling_rad);
+    const double m_r =
+        rolling_torque(p, f_n, pair.rolling_radius_m, i, other, sqrt_m_k_t, dt, c.rolling_rad);
     out.torque_i += m_r;
     out.torque_other -= m_r;
   }
@@ -177,6 +181,7 @@ DemWorld::DemWorld(const ContactParams& params, double gravity_mps2, std::vector
   validate_contact_params(params_);
   zeta_ = params_.damping_ratio();
   sqrt_kt_ratio_ = std::sqrt(params_.k_t_over_k_n);
+  plastic_fraction_ = 1.0 - 1.0 / params_.unloading_stiffness_ratio;
   inv_mass_.resize(p_.size());
   inv_inertia_.resize(p_.size());
   for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -289,6 +294,15 @@ bool DemWorld::moved_half_a_skin() const {
   return false;
 }
 
+PairConstants DemWorld::pair_constants(std::uint32_t i, std::uint32_t j) const {
+  // The same expressions the force loop once evaluated each step, so the forces are the same to
+  // the bit. A wall (j >= count) has no mass and no radius: the pair's are i's.
+  const bool wall = j >= p_.size();
+  const double m_star = wall ? p_.mass[i] : p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
+  return {std::sqrt(m_star * params_.k_n_N_per_m),
+          rolling_radius(p_.radius[i], wall ? 0.0 : p_.radius[j])};
+}
+
 void DemWorld::find_contacts() {
   const std::size_t n = p_.size();
   std::swap(previous_, contacts_);
@@ -296,6 +310,7 @@ void DemWorld::find_contacts() {
   const bool latching = params_.unloading_stiffness_ratio != 1.0;
   std::swap(previous_peak_overlap_m_, peak_overlap_m_);
   peak_overlap_m_.clear();
+  pair_.clear();
   if (n == 0) return;
   double min_x = std::numeric_limits<double>::infinity(), min_y = min_x;
   double max_x = -min_x, max_y = -min_x, max_r = 0;
@@ -346,6 +361,7 @@ void DemWorld::find_contacts() {
     }
     contacts_.push_back(c);
     if (latching) peak_overlap_m_.push_back(kept ? previous_peak_overlap_m_[history] : 0.0);
+    pair_.push_back(pair_constants(i, j));
   };
 
   for (std::size_t i = 0; i < n; ++i) {
@@ -413,10 +429,12 @@ void DemWorld::remove(std::span<const std::uint32_t> indices) {
     c.j = j;
     contacts_[out] = c;
     if (latching) peak_overlap_m_[out] = peak_overlap_m_[k];
+    pair_[out] = pair_[k];  // the particles' masses and radii go with them
     ++out;
   }
   contacts_.resize(out);
   if (latching) peak_overlap_m_.resize(out);
+  pair_.resize(out);
   // The grid's indices and the reference positions are stale until the next search.
   nx_ = ny_ = 0;
   forces_valid_ = false;
@@ -514,10 +532,9 @@ void DemWorld::compute_forces(double dt, bool advance_history) {
       const double spin = p_.omega[i] * p_.radius[i] + p_.omega[j] * p_.radius[j];
       const double rel_x = p_.vx[i] - p_.vx[j] - spin * ny;
       const double rel_y = p_.vy[i] - p_.vy[j] + spin * nx;
-      const double m_star = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
       const ContactForce f = contact_force(
-          params_, zeta_, sqrt_kt_ratio_, nx, ny, overlap, rel_x, rel_y,
-          {p_.radius[i], p_.omega[i]}, {p_.radius[j], p_.omega[j]}, m_star, dt_history, c, peak);
+          params_, zeta_, sqrt_kt_ratio_, plastic_fraction_, nx, ny, overlap, rel_x, rel_y,
+          {p_.radius[i], p_.omega[i]}, {p_.radius[j], p_.omega[j]}, pair_[k], dt_history, c, peak);
       p_.fx[i] += f.fx;
       p_.fy[i] += f.fy;
       p_.torque[i] += f.torque_i;
@@ -539,8 +556,8 @@ void DemWorld::compute_forces(double dt, bool advance_history) {
       const double rel_x = p_.vx[i] - spin * ny;
       const double rel_y = p_.vy[i] + spin * nx;
       const ContactForce f =
-          contact_force(params_, zeta_, sqrt_kt_ratio_, nx, ny, overlap, rel_x, rel_y,
-                        {p_.radius[i], p_.omega[i]}, Body{}, p_.mass[i], dt_history, c, peak);
+          contact_force(params_, zeta_, sqrt_kt_ratio_, plastic_fraction_, nx, ny, overlap, rel_x,
+                        rel_y, {p_.radius[i], p_.omega[i]}, Body{}, pair_[k], dt_history, c, peak);
       p_.fx[i] += f.fx;
       p_.fy[i] += f.fy;
       p_.torque[i] += f.torque_i;
@@ -632,7 +649,7 @@ double DemWorld::elastic_energy_J() const {
     if (overlap > 0 && params_.unloading_stiffness_ratio == 1.0) {
       e += 0.5 * params_.k_n_N_per_m * overlap * overlap;
     } else if (overlap > 0) {  // what unloading returns: f^2 / (2 k_2) of the latching spring
-      const double f = latching_spring_N(params_, overlap, peak_overlap_m_[k]);
+      const double f = latching_spring_N(params_, plastic_fraction_, overlap, peak_overlap_m_[k]);
       e += 0.5 * f * f / (params_.unloading_stiffness_ratio * params_.k_n_N_per_m);
     }
     e += 0.5 * k_t * c.tangential_spring_m * c.tangential_spring_m;

@@ -66,6 +66,13 @@ struct Contact {
   double rolling_rad = 0;          // the pair's relative rotation while in contact (capped)
 };
 
+/// A candidate pair's constants, from the two particles' masses and radii: sqrt(m* k_n) with the
+/// reduced mass m* (the dashpots), and the rolling radius r* (contact_law.hpp).
+struct PairConstants {
+  double sqrt_m_k_n = 0;
+  double rolling_radius_m = 0;
+};
+
 /// Where a step's time goes, accumulated when profiling is on (wall seconds; never in results).
 struct DemTimings {
   double contact_search_s = 0;  // grid and contact list
@@ -160,6 +167,7 @@ class DemWorld {
 
  private:
   void find_contacts();
+  PairConstants pair_constants(std::uint32_t i, std::uint32_t j) const;
   bool moved_half_a_skin() const;
   /// The forces at the current positions. `advance_history`: the step's evaluation, which moves
   /// the contacts' tangential and rolling springs over dt_s and the latching spring's peaks;
@@ -168,8 +176,9 @@ class DemWorld {
   void capsule_forces();
 
   ContactParams params_;
-  double zeta_ = 0;           // params_.damping_ratio()
-  double sqrt_kt_ratio_ = 0;  // sqrt(k_t / k_n): the tangential dashpot from the normal one
+  double zeta_ = 0;              // params_.damping_ratio()
+  double sqrt_kt_ratio_ = 0;     // sqrt(k_t / k_n): the tangential dashpot from the normal one
+  double plastic_fraction_ = 0;  // 1 - 1 / unloading_stiffness_ratio: the latch's plastic overlap
   double gravity_;
   std::vector<Wall> walls_;
   Particles p_;
@@ -180,6 +189,7 @@ class DemWorld {
   // loop feels (24 bytes against 32: about 10 % of a landing).
   std::vector<double> peak_overlap_m_;
   std::vector<double> previous_peak_overlap_m_;
+  std::vector<PairConstants> pair_;  // beside contacts_, one per candidate
   // Cell grid (rebuilt each step): particles of cell c are sorted_[start_[c] .. start_[c+1]).
   std::vector<std::uint32_t> cell_of_, start_, sorted_, fill_;
   std::vector<std::uint32_t> neighbours_;             // candidates of one particle, sorted by index
