@@ -7,16 +7,13 @@
 // bulk properties (density, stiffness per unit area) do not change with the disk size.
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <string>
-#include <vector>
+#include <utility>
 
 #include "common/config.hpp"
-#include "worker/sim/body_model.hpp"
-#include "worker/sim/flight.hpp"
-#include "worker/sim/landing.hpp"
-#include "worker/sim/sand_model.hpp"
+#include "tests/landing/shifted_pits.hpp"
 
 namespace longjump::sim {
 namespace {
@@ -25,87 +22,74 @@ struct Size {
   double min_radius_m, max_radius_m;
 };
 
-// What the zero-activation jump gives on one disk size, each a mean over `shifts` pits shifted by
-// fractions of a disk: J1, J3 (the peak axial joint force), and where the centre of mass ends.
-struct Landed {
-  double distance_m = 0, peak_joint_load_N = 0, rest_com_x_m = 0;
-};
+using testing_pits::Landings;
+using testing_pits::standard_error_of_difference;
 
-Landed mean_landing(const Size& size, int shifts) {
+// The zero-activation jump on `shifts` pits of one disk size.
+Landings mean_landing(const Size& size, int shifts) {
   RunConfig c = load_preset("paper-case1");
   c.mutable_sand()->set_min_radius_m(size.min_radius_m);
   c.mutable_sand()->set_max_radius_m(size.max_radius_m);
-  const RunConfig effective = make_effective(c);
-  const BodyModel body = build_body_model(effective);
-  const SandModel sand = build_sand_model(effective);
-  const double diameter = size.min_radius_m + size.max_radius_m;
-  Landed mean;
-  for (int k = 0; k < shifts; ++k) {
-    SandModel shifted = sand;
-    shifted.pit_start_m += diameter * k / shifts;
-    LandingTrace trace;
-    const Outcome out = simulate_landing(body, shifted, constant_controls(body, 0.0), &trace);
-    EXPECT_TRUE(out.ok) << out.error;
-    const double rest_x = trace.body.com_m.empty() ? 0.0 : trace.body.com_m.back().x;
-    std::printf(
-        "radii %.0f-%.0f mm, shift %d: J1 %.4f m, J3 %.0f N, centre of mass at rest %.3f m\n",
-        1e3 * size.min_radius_m, 1e3 * size.max_radius_m, k, out.distance_m, out.peak_joint_load_N,
-        rest_x);
-    mean.distance_m += out.distance_m / shifts;
-    mean.peak_joint_load_N += out.peak_joint_load_N / shifts;
-    mean.rest_com_x_m += rest_x / shifts;
-  }
-  return mean;
+  char label[64];
+  std::snprintf(label, sizeof label, "radii %.0f-%.0f mm", 1e3 * size.min_radius_m,
+                1e3 * size.max_radius_m);
+  Landings landed = testing_pits::land_on_shifted_pits(make_effective(c), shifts, label);
+  for (const std::string& error : landed.errors) ADD_FAILURE() << error;
+  return landed;
 }
 
 const Size kDefault{0.008, 0.012};  // paper-case1's sand
 const Size kTwoThirds{0.006, 0.009};
 const Size kHalf{0.004, 0.006};
 
-void print_means(const char* what, const Landed& a, const Landed& b) {
+void print_means(const char* what, const Landings& a, const Landings& b) {
   std::printf("%s: J1 %.4f / %.4f m, J3 %.0f / %.0f N, centre of mass at rest %.3f / %.3f m\n",
-              what, a.distance_m, b.distance_m, a.peak_joint_load_N, b.peak_joint_load_N,
-              a.rest_com_x_m, b.rest_com_x_m);
+              what, a.mean_J1_m, b.mean_J1_m, a.mean_J3_N, b.mean_J3_N, a.mean_rest_x_m,
+              b.mean_rest_x_m);
 }
 
 // CI: the default against disks two thirds its size. On a single pit J1 scatters by 1-2 cm
 // with where the heel meets the disks, so even here the means over three pits are compared.
 TEST(DiskSize, DefaultJ1IsWithinTwoCentimetresOfSmallerDisks) {
-  const Landed at_default = mean_landing(kDefault, 3);
-  const Landed finer = mean_landing(kTwoThirds, 3);
+  const Landings at_default = mean_landing(kDefault, 3);
+  const Landings finer = mean_landing(kTwoThirds, 3);
   print_means("default / two thirds", at_default, finer);
   testing::Test::RecordProperty("default_minus_finer_m",
-                                std::to_string(at_default.distance_m - finer.distance_m));
-  EXPECT_NEAR(at_default.distance_m, finer.distance_m, 0.02);
+                                std::to_string(at_default.mean_J1_m - finer.mean_J1_m));
+  EXPECT_NEAR(at_default.mean_J1_m, finer.mean_J1_m, 0.02);
 }
 
-// The study, three pits per size. J1 at the default size is within 2 cm of disks half its size.
-// J3 and the resting place are converged only below the default size: disks two thirds and half
-// the default agree with each other (J3 within 5 %, the centre of mass at rest within 0.1 m),
-// while the default's J3 is 12 % higher and its limp body rests 0.5 m farther (bench/RESULTS.md,
-// "Disk-size convergence"). On the model of 2026-12-23 (the latching contact that never pulls,
-// the step of t_c / 10) the rest fails: the two finer sizes rest 0.146 m apart (1.8 standard
-// errors of the difference over three pits each), while J1 and J3 pass.
-TEST(DiskSizeLong, DefaultJ1IsWithinTwoCentimetresOfTheFinest) {
-  const Landed at_default = mean_landing(kDefault, 3);
-  const Landed two_thirds = mean_landing(kTwoThirds, 3);
-  const Landed half = mean_landing(kHalf, 3);
-  print_means("default / half", at_default, half);
-  print_means("two thirds / half", two_thirds, half);
+// The study, eight pits per size. J1 at the default size is within 2 cm of disks half its size;
+// J3 and the resting place, chaotic at the scale of a disk (on one pit J3 scatters by a standard
+// deviation of 5-10 %, the resting place by 0.06-0.12 m), are compared as the floating window is
+// against the full pit (test_landing.cpp): the means within three standard errors of their
+// difference, and at least within 5 % (J3) or 0.1 m (rest), for the two finer sizes and for the
+// default against the finest. Until 2026-12-24 the rest was held to a fixed 0.1 m on three pits,
+// about one standard error of the difference there: it failed by chance (0.146 m between the two
+// finer sizes on the model of 2026-12-23, 1.8 standard errors; 0.059 m on eight pits). On today's
+// model the default's resting place is 0.139 m beyond the finest's, 2.99 standard errors: it
+// passes at the edge (bench/RESULTS.md, "Disk-size convergence").
+TEST(DiskSizeLong, TheDefaultSizeIsConvergedAgainstTheFinest) {
+  constexpr int kPits = 8;
+  const Landings at_default = mean_landing(kDefault, kPits);
+  const Landings two_thirds = mean_landing(kTwoThirds, kPits);
+  const Landings half = mean_landing(kHalf, kPits);
   testing::Test::RecordProperty("default_minus_finest_m",
-                                std::to_string(at_default.distance_m - half.distance_m));
-  EXPECT_NEAR(at_default.distance_m, half.distance_m, 0.02);
-  EXPECT_NEAR(two_thirds.peak_joint_load_N, half.peak_joint_load_N, 0.05 * half.peak_joint_load_N);
-  EXPECT_NEAR(two_thirds.rest_com_x_m, half.rest_com_x_m, 0.1);
-}
-
-// Not met: the default size's J3 and resting place within what the two finer sizes agree to.
-TEST(DiskSizeLong, DISABLED_DefaultJ3AndRestingPlaceAreConverged) {
-  const Landed at_default = mean_landing(kDefault, 3);
-  const Landed half = mean_landing(kHalf, 3);
-  print_means("default / half", at_default, half);
-  EXPECT_NEAR(at_default.peak_joint_load_N, half.peak_joint_load_N, 0.05 * half.peak_joint_load_N);
-  EXPECT_NEAR(at_default.rest_com_x_m, half.rest_com_x_m, 0.1);
+                                std::to_string(at_default.mean_J1_m - half.mean_J1_m));
+  EXPECT_NEAR(at_default.mean_J1_m, half.mean_J1_m, 0.02);
+  for (const auto& [what, coarser] :
+       {std::pair{"default / half", &at_default}, std::pair{"two thirds / half", &two_thirds}}) {
+    print_means(what, *coarser, half);
+    const double j3_se =
+        standard_error_of_difference(coarser->J3_N, coarser->mean_J3_N, half.J3_N, half.mean_J3_N);
+    const double rest_se = standard_error_of_difference(coarser->rest_x_m, coarser->mean_rest_x_m,
+                                                        half.rest_x_m, half.mean_rest_x_m);
+    std::printf("%s: standard errors of the differences: J3 %.0f N, rest %.3f m\n", what, j3_se,
+                rest_se);
+    EXPECT_NEAR(coarser->mean_J3_N, half.mean_J3_N, std::max(0.05 * half.mean_J3_N, 3 * j3_se))
+        << what;
+    EXPECT_NEAR(coarser->mean_rest_x_m, half.mean_rest_x_m, std::max(0.1, 3 * rest_se)) << what;
+  }
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "common/genome.hpp"
 #include "common/problem_info.hpp"
 #include "common/rng.hpp"
+#include "tests/landing/shifted_pits.hpp"
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/flight.hpp"
 #include "worker/sim/landing.hpp"
@@ -267,18 +268,7 @@ struct Landings {
   double particle_steps = 0;
 };
 
-double sample_variance(const std::vector<double>& v, double mean) {
-  double sum = 0;
-  for (const double x : v) sum += (x - mean) * (x - mean);
-  return sum / static_cast<double>(v.size() - 1);
-}
-
-// The standard error of the difference of two means of samples of the same size.
-double standard_error_of_difference(const std::vector<double>& a, double mean_a,
-                                    const std::vector<double>& b, double mean_b) {
-  return std::sqrt((sample_variance(a, mean_a) + sample_variance(b, mean_b)) /
-                   static_cast<double>(a.size()));
-}
+using testing_pits::standard_error_of_difference;
 
 Landings land_on_shifted_pits(const PitSetup& setup, const Controls& controls, int shifts) {
   Landings out;

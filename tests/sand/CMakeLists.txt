@@ -4,3 +4,8 @@ longjump_simulation_test(test_column_collapse SUITE ColumnCollapse SOURCES test_
 # per law in CI, more positions along the bed under `long`.
 longjump_simulation_test(test_granular_laws SUITE GranularLaws SOURCES test_granular_laws.cpp
   sand_lab.cpp)
+# Not a test: the sled and the landing on shifted pits with config overrides, for the studies of
+# bench/RESULTS.md ("The contacts' stiffness").
+add_executable(probe_sand probe_sand.cpp sand_lab.cpp ../landing/shifted_pits.cpp)
+target_link_libraries(probe_sand PRIVATE longjump_sim)
+longjump_target_warnings(probe_sand)
