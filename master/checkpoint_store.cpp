@@ -69,12 +69,17 @@ std::string generation_file_name(unsigned generation) {
   return name.str();
 }
 
+// The checkpoint's payload: the message's bytes, which the frame's header checksums.
+std::string serialise(const v1::Checkpoint& checkpoint) {
+  std::string payload;
+  if (!checkpoint.SerializeToString(&payload)) throw CheckpointError("cannot serialise checkpoint");
+  return payload;
+}
+
 }  // namespace
 
 std::string encode_checkpoint(const v1::Checkpoint& checkpoint) {
-  std::string payload;
-  if (!checkpoint.SerializeToString(&payload)) throw CheckpointError("cannot serialise checkpoint");
-  return frame_checkpoint_payload(payload);
+  return frame_checkpoint_payload(serialise(checkpoint));
 }
 
 std::string frame_checkpoint_payload(std::string_view payload) {
@@ -188,8 +193,7 @@ std::vector<std::filesystem::path> CheckpointStore::files() const {
 }
 
 void CheckpointStore::write(const v1::Checkpoint& checkpoint) {
-  std::string payload;
-  if (!checkpoint.SerializeToString(&payload)) throw CheckpointError("cannot serialise checkpoint");
+  const std::string payload = serialise(checkpoint);
   const std::string_view part = payload;
   write(checkpoint.completed_generations(), std::span<const std::string_view>(&part, 1));
 }
