@@ -164,45 +164,47 @@ double lowest_point_m(const BodyModel& body, const std::vector<double>& q) {
   return low;
 }
 
-constexpr int kBracedShifts = 3;
+// The braced landing on `shifts` pits shifted by k / shifts of a disk.
+std::vector<Braced> land_braced(int shifts) {
+  const RunConfig c = braced_config();
+  const BodyModel body = build_body_model(c);
+  const SandModel sand = build_sand_model(c);
+  double diameter = 0;
+  for (const double r : sand.block.particles.radius)
+    diameter += 2 * r / static_cast<double>(sand.block.particles.size());
+  std::vector<Braced> out;
+  for (int k = 0; k < shifts; ++k) {
+    SandModel shifted = sand;
+    shifted.pit_start_m += diameter * k / shifts;
+    LandingTrace trace;
+    trace.frame_interval_s = 1e9;  // the body's trace only
+    Braced r;
+    r.out = simulate_landing(body, shifted, constant_controls(body, 0.0), &trace);
+    const FlightTrace& t = trace.body;
+    if (!t.time_s.empty()) {
+      r.rested =
+          r.out.steps < static_cast<std::uint64_t>(std::llround(body.duration_s / body.body_dt_s));
+      r.rest_x_m = t.com_m.back().x;
+      r.lowest_top_m = -std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < t.time_s.size(); ++i) {
+        if (t.time_s[i] > r.out.first_contact_time_s)
+          r.lowest_top_m = std::max(r.lowest_top_m, lowest_point_m(body, t.q[i]));
+      }
+    }
+    std::printf(
+        "braced, shift %d: first contact %.3f m at %.3f s, mark %.3f m, end %.3f m (%.3f m on, "
+        "%s), lowest point at most %.3f m\n",
+        k, r.out.first_contact_x_m, r.out.first_contact_time_s, r.out.distance_m, r.rest_x_m,
+        r.rest_x_m - r.out.first_contact_x_m, r.rested ? "at rest" : "still moving",
+        r.lowest_top_m);
+    std::fflush(stdout);
+    out.push_back(r);
+  }
+  return out;
+}
 
 const std::vector<Braced>& braced_landings() {
-  static const std::vector<Braced> runs = [] {
-    const RunConfig c = braced_config();
-    const BodyModel body = build_body_model(c);
-    const SandModel sand = build_sand_model(c);
-    double diameter = 0;
-    for (const double r : sand.block.particles.radius)
-      diameter += 2 * r / static_cast<double>(sand.block.particles.size());
-    std::vector<Braced> out;
-    for (int k = 0; k < kBracedShifts; ++k) {
-      SandModel shifted = sand;
-      shifted.pit_start_m += diameter * k / kBracedShifts;
-      LandingTrace trace;
-      trace.frame_interval_s = 1e9;  // the body's trace only
-      Braced r;
-      r.out = simulate_landing(body, shifted, constant_controls(body, 0.0), &trace);
-      const FlightTrace& t = trace.body;
-      if (!t.time_s.empty()) {
-        r.rested = r.out.steps <
-                   static_cast<std::uint64_t>(std::llround(body.duration_s / body.body_dt_s));
-        r.rest_x_m = t.com_m.back().x;
-        r.lowest_top_m = -std::numeric_limits<double>::infinity();
-        for (std::size_t i = 0; i < t.time_s.size(); ++i) {
-          if (t.time_s[i] > r.out.first_contact_time_s)
-            r.lowest_top_m = std::max(r.lowest_top_m, lowest_point_m(body, t.q[i]));
-        }
-      }
-      std::printf(
-          "braced, shift %d: first contact %.3f m at %.3f s, mark %.3f m, end %.3f m (%.3f m on, "
-          "%s), lowest point at most %.3f m\n",
-          k, r.out.first_contact_x_m, r.out.first_contact_time_s, r.out.distance_m, r.rest_x_m,
-          r.rest_x_m - r.out.first_contact_x_m, r.rested ? "at rest" : "still moving",
-          r.lowest_top_m);
-      out.push_back(r);
-    }
-    return out;
-  }();
+  static const std::vector<Braced> runs = land_braced(3);
   return runs;
 }
 
@@ -215,17 +217,20 @@ TEST(Landing, BracedLandingNeitherBouncesNorFallsBehindItsHeels) {
   }
 }
 
-// Not met: the body ends 0.35, 0.65 and 0.82 m past the first contact on the three pits, a mean
-// of 0.60 m, and on the first it is still sliding at 2 s. Chaotic between its two endings: the
-// same pits gave 0.25-0.55 m (rocking on its seat) before the latching contact stopped pulling,
-// and 0.52-1.63 m (a mean of 0.94) after it, at the sand's former step of t_c / 20 (2026-12-23).
-TEST(Landing, DISABLED_BracedLandingComesToRestNearItsMark) {
+// Not met, on twelve pits: the body ends 0.35-0.82 m past the first contact, a mean of 0.56 m
+// (a standard error of 0.05 m), half of them still rocking slowly on their seats at 2 s
+// (2026-12-24). Chaotic between its two endings: three of these pits gave 0.25-0.55 m before the
+// latching contact stopped pulling, and 0.52-1.63 m (a mean of 0.94) after it, at the sand's
+// former step of t_c / 20 (2026-12-23).
+TEST(LandingLong, DISABLED_BracedLandingComesToRestNearItsMark) {
+  constexpr int kShifts = 12;
   double mean_past_m = 0;
-  for (const Braced& b : braced_landings()) {
+  for (const Braced& b : land_braced(kShifts)) {
     ASSERT_TRUE(b.out.ok) << b.out.error;
     EXPECT_TRUE(b.rested);
-    mean_past_m += (b.rest_x_m - b.out.first_contact_x_m) / kBracedShifts;
+    mean_past_m += (b.rest_x_m - b.out.first_contact_x_m) / kShifts;
   }
+  std::printf("braced: at rest %.3f m past the first contact, on average\n", mean_past_m);
   testing::Test::RecordProperty("rest_past_contact_m", std::to_string(mean_past_m));
   EXPECT_GE(mean_past_m, 0.8);
   EXPECT_LE(mean_past_m, 1.5);

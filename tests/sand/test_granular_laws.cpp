@@ -218,15 +218,16 @@ void expect_uehara_scaling(int positions, bool check_density) {
   }
 }
 // Met on the latching bed: d ~ H^0.34 over 2 positions, H^0.31 over 5 (the elastic bed: H^0.35
-// over 2 but H^0.42 over 5). Not met: d ~ rho^0.62-0.67 over density ratios 0.5-4, 0.64 with the
-// step of t_c / 10 (0.5 +- 0.1; elastic 0.69-0.77):
-// the denser and faster disks reach 5-8 cm, 2.5-4 disk diameters, where the bed's resistance
-// grows with depth more slowly than sand's at first, then faster.
+// over 2 but H^0.42 over 5); on the model of 2026-12-23, H^0.35 over 2 and H^0.33 over 5. The
+// density exponent: 0.60 over 5 positions, met at the edge (`long`), but 0.64 over 2 (CI: the
+// disabled variant; 0.62-0.67 on the pulling bed, 0.69-0.77 on the elastic one): the denser and
+// faster disks reach 5-8 cm, 2.5-4 disk diameters, where the bed's resistance grows with depth
+// more slowly than sand's at first, then faster.
 TEST(GranularLaws, ImpactDepthScalesAsTheCubeRootOfTheDrop) {
   expect_uehara_scaling(2, false);
 }
-TEST(GranularLawsLong, ImpactDepthScalesAsTheCubeRootOfTheDrop) {
-  expect_uehara_scaling(5, false);
+TEST(GranularLawsLong, ImpactDepthScalesAsUehara) {
+  expect_uehara_scaling(5, true);
 }
 TEST(GranularLaws, DISABLED_ImpactDepthScalesAsUehara) {
   expect_uehara_scaling(2, true);
@@ -354,8 +355,10 @@ Onset slow_drag_onset(double speed_mps, int positions) {
               positions, out.K, out.heap_m);
   return out;
 }
-void expect_slow_drag_onset(const std::vector<double>& speeds, int positions) {
+// Returns K at each speed.
+std::vector<double> expect_slow_drag_onset(const std::vector<double>& speeds, int positions) {
   const double phi = measured_phi_deg() * kDeg;
+  std::vector<double> K;
   for (const double speed : speeds) {
     const Onset o = slow_drag_onset(speed, positions);
     std::printf("K_p %.2f\n", k_p(phi));
@@ -364,22 +367,20 @@ void expect_slow_drag_onset(const std::vector<double>& speeds, int positions) {
     EXPECT_LE(o.heap_m, 0.4 * kOnsetDepth_m) << speed << " m/s";
     EXPECT_GE(o.K, k_p(phi)) << speed << " m/s";
     EXPECT_LE(o.K, 2 * k_p(phi)) << speed << " m/s";
+    K.push_back(o.K);
   }
+  return K;
 }
 TEST(GranularLaws, SlowDragAtItsOnsetIsRankinesPassivePressure) {
   expect_slow_drag_onset({0.1}, 3);
 }
-TEST(GranularLawsLong, SlowDragAtItsOnsetIsRankinesPassivePressure) {
-  expect_slow_drag_onset({0.1, 0.2}, 12);
-}
-// Quasi-static: the same drag at twice the speed, within 15 % (Albert et al. 1999). A single
-// position scatters by about 15 %; on twelve, the two means' difference by about 7 %.
-// Not met, narrowly: K 4.98 at 0.2 m/s against 4.26 at 0.1 m/s on twelve positions, 17 % (2.5
-// standard errors); on six, 4.92 against 4.13. Over a 0.3 m drag (DISABLED_SlowDragIsPassive...),
-// 3-14 %.
-TEST(GranularLawsLong, DISABLED_SlowDragAtItsOnsetIsTheSameAtTwiceTheSpeed) {
-  const double slow = slow_drag_onset(0.1, 12).K, fast = slow_drag_onset(0.2, 12).K;
-  EXPECT_NEAR(fast, slow, 0.15 * slow);
+// And quasi-static: the same drag at twice the speed, within 15 % (Albert et al. 1999). A single
+// position scatters by about 15 %; on twelve, the two means' difference by about 7 %. Met on the
+// model of 2026-12-23 (K 4.48 and 4.50 at 0.1 and 0.2 m/s); on the pulling bed it had failed,
+// narrowly (4.26 and 4.98, 17 %, 2.5 standard errors).
+TEST(GranularLawsLong, SlowDragAtItsOnsetIsRankinesPassivePressureAtEitherSpeed) {
+  const std::vector<double> K = expect_slow_drag_onset({0.1, 0.2}, 12);
+  EXPECT_NEAR(K[1], K[0], 0.15 * K[0]);
 }
 
 // Fast drag of a lying capsule (0.3 m long, radius 5 cm, 5 cm deep): beyond the quasi-static
