@@ -1,6 +1,6 @@
-// The contacts' stiffness is a numerical choice (docs/model.md, "The sand"): quartz grains touch
-// thousands of times more stiffly than these disks, whose k_n is lowered so that a contact lasts
-// ten affordable steps. What a landing gives must then not depend on it. The zero-activation jump
+// The contacts' stiffness is a numerical choice (docs/model.md, "The sand"): k_n is chosen so that
+// a contact lasts ten affordable steps, not measured on sand, whose grains are far stiffer. What a
+// landing gives must then not depend on it. The zero-activation jump
 // lands on eight shifted pits of the default sand and of sand four times as stiff (k_n and its
 // unloading branch both: the step halves, the cost doubles); each bed is poured and settled with
 // its own contacts. J1 within 2 cm, and the resting place within three standard errors of the
