@@ -9,6 +9,7 @@
 #include "common/config.hpp"
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/flight.hpp"
+#include "worker/sim/jump.hpp"
 #include "worker/sim/landing.hpp"
 #include "worker/sim/sand_model.hpp"
 
@@ -54,6 +55,20 @@ void BM_Case1EvaluationFull(benchmark::State& bench) {
 }
 BENCHMARK(BM_Case1EvaluationFloating)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK(BM_Case1EvaluationFull)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The same landing in the resistive-force pit (sand.mode RFT): no disks, a local law per body
+// surface element, so nothing but the body to step.
+void BM_Case1EvaluationResistiveForce(benchmark::State& bench) {
+  const RunConfig c = case1(v1::RFT);
+  const sim::BodyModel body = sim::build_body_model(c);
+  const sim::SandModel sand = sim::build_sand_model(c);
+  const sim::Controls zero = sim::constant_controls(body, 0.0);
+  sim::Outcome out;
+  for (auto _ : bench) out = sim::simulate_jump(body, &sand, zero, nullptr);
+  bench.counters["distance_m"] = out.distance_m;
+  bench.counters["steps"] = static_cast<double>(out.steps);
+}
+BENCHMARK(BM_Case1EvaluationResistiveForce)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -173,7 +173,7 @@ void fill_longjump_defaults(RunConfig& c) {
   auto* sand = c.mutable_sand();
   if (!sand->has_mode()) sand->set_mode(v1::FLOATING);
   if (sand->mode() == v1::SAND_MODE_UNSPECIFIED)
-    fail("sand.mode", "unspecified", "FLOATING, FULL, NONE");
+    fail("sand.mode", "unspecified", "FLOATING, FULL, NONE, RFT");
   if (!sand->has_min_radius_m()) sand->set_min_radius_m(0.008);
   if (!sand->has_max_radius_m()) sand->set_max_radius_m(0.012);
   if (!sand->has_particle_density_kg_m3()) sand->set_particle_density_kg_m3(2100);
@@ -536,7 +536,8 @@ v1::SandMode parse_sand_mode(std::string_view mode) {
   if (mode == "floating") return v1::FLOATING;
   if (mode == "full") return v1::FULL;
   if (mode == "none") return v1::NONE;
-  fail("sand.mode", "\"" + std::string(mode) + "\"", "floating, full, none");
+  if (mode == "rft") return v1::RFT;
+  fail("sand.mode", "\"" + std::string(mode) + "\"", "floating, full, none, rft");
 }
 
 }  // namespace longjump

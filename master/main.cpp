@@ -82,7 +82,7 @@ struct ConfigFlags {
         app.add_option("--hypervolume-reference", hypervolume_reference,
                        "reference point, one value per objective")
             ->delimiter(',');
-    options["sand"] = app.add_option("--sand", sand, "sand.mode: floating, full, none");
+    options["sand"] = app.add_option("--sand", sand, "sand.mode: floating, full, none, rft");
   }
   bool given(const std::string& field) const { return options.at(field)->count() > 0; }
 

@@ -13,6 +13,8 @@ add_library(longjump_sim STATIC
   sim/landing.cpp
   sim/multibody.cpp
   sim/muscle.cpp
+  sim/rft.cpp
+  sim/rft_landing.cpp
   sim/sand_model.cpp
   sim/sand_pit.cpp)
 target_include_directories(longjump_sim PUBLIC ${PROJECT_SOURCE_DIR})

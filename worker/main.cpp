@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   double constant = 0;
   simulate->add_option("--config", sim.config.config_path, "config file (protobuf text format)");
   simulate->add_option("--preset", sim.config.preset, "preset to start from (default paper-case1)");
-  auto* sand_option = simulate->add_option("--sand", sand, "sand.mode: floating, full, none");
+  auto* sand_option = simulate->add_option("--sand", sand, "sand.mode: floating, full, none, rft");
   simulate->add_option("--genome", sim.genome_hex_file,
                        "file holding the genome in hex (archive.csv's genome)");
   simulate->add_flag("--zero", sim.zero, "every muscle activation zero");

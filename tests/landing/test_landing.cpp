@@ -16,6 +16,7 @@
 #include "tests/landing/shifted_pits.hpp"
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/flight.hpp"
+#include "worker/sim/jump.hpp"
 #include "worker/sim/landing.hpp"
 #include "worker/sim/sand_model.hpp"
 
@@ -63,6 +64,20 @@ const ZeroLanding& zero_landing() {
   return z;
 }
 
+// Once the centre of mass has come below 0.3 m (the body lies in the sand), the most it rises
+// above its lowest point since; `lowest_y` is that lowest point (above 0.3 m if it never came
+// down).
+double rise_after_coming_down(const FlightTrace& t, double& lowest_y) {
+  double low_y = 1e9, rise = 0;
+  for (std::size_t k = 0; k < t.time_s.size(); ++k) {
+    if (t.com_m[k].y > 0.3 && low_y > 1e8) continue;
+    low_y = std::min(low_y, t.com_m[k].y);
+    rise = std::max(rise, t.com_m[k].y - low_y);
+  }
+  lowest_y = low_y;
+  return rise;
+}
+
 TEST(Landing, ZeroActivationJumpLandsLikeThePapersFigure3) {
   const Outcome& out = zero_landing().out;
   const LandingTrace& trace = zero_landing().trace;
@@ -99,13 +114,8 @@ TEST(Landing, ZeroActivationJumpLandsLikeThePapersFigure3) {
 TEST(Landing, LimpBodyDoesNotBounceBackIntoTheAir) {
   const ZeroLanding& z = zero_landing();
   ASSERT_TRUE(z.out.ok) << z.out.error;
-  const FlightTrace& t = z.trace.body;
-  double low_y = 1e9, rise = 0;
-  for (std::size_t k = 0; k < t.time_s.size(); ++k) {
-    if (t.com_m[k].y > 0.3 && low_y > 1e8) continue;
-    low_y = std::min(low_y, t.com_m[k].y);
-    rise = std::max(rise, t.com_m[k].y - low_y);
-  }
+  double low_y = 0;
+  const double rise = rise_after_coming_down(z.trace.body, low_y);
   ASSERT_LT(low_y, 0.3) << "the body never came down to the sand";
   std::printf("limp body: lowest centre of mass %.3f m, largest rise after it %.3f m\n", low_y,
               rise);
@@ -164,6 +174,30 @@ double lowest_point_m(const BodyModel& body, const std::vector<double>& q) {
   return low;
 }
 
+// What the braced landing did, from its outcome and the body's trace.
+Braced braced_from(const BodyModel& body, const Outcome& out, const FlightTrace& t) {
+  Braced r;
+  r.out = out;
+  if (t.time_s.empty()) return r;
+  r.rested = out.steps < static_cast<std::uint64_t>(std::llround(body.duration_s / body.body_dt_s));
+  r.rest_x_m = t.com_m.back().x;
+  r.lowest_top_m = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < t.time_s.size(); ++i) {
+    if (t.time_s[i] > out.first_contact_time_s)
+      r.lowest_top_m = std::max(r.lowest_top_m, lowest_point_m(body, t.q[i]));
+  }
+  return r;
+}
+
+void print_braced(const char* label, const Braced& r) {
+  std::printf(
+      "%s: first contact %.3f m at %.3f s, mark %.3f m, end %.3f m (%.3f m on, %s), lowest point "
+      "at most %.3f m\n",
+      label, r.out.first_contact_x_m, r.out.first_contact_time_s, r.out.distance_m, r.rest_x_m,
+      r.rest_x_m - r.out.first_contact_x_m, r.rested ? "at rest" : "still moving", r.lowest_top_m);
+  std::fflush(stdout);
+}
+
 // The braced landing on `shifts` pits shifted by k / shifts of a disk.
 std::vector<Braced> land_braced(int shifts) {
   const RunConfig c = braced_config();
@@ -178,27 +212,9 @@ std::vector<Braced> land_braced(int shifts) {
     shifted.pit_start_m += diameter * k / shifts;
     LandingTrace trace;
     trace.frame_interval_s = 1e9;  // the body's trace only
-    Braced r;
-    r.out = simulate_landing(body, shifted, constant_controls(body, 0.0), &trace);
-    const FlightTrace& t = trace.body;
-    if (!t.time_s.empty()) {
-      r.rested =
-          r.out.steps < static_cast<std::uint64_t>(std::llround(body.duration_s / body.body_dt_s));
-      r.rest_x_m = t.com_m.back().x;
-      r.lowest_top_m = -std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < t.time_s.size(); ++i) {
-        if (t.time_s[i] > r.out.first_contact_time_s)
-          r.lowest_top_m = std::max(r.lowest_top_m, lowest_point_m(body, t.q[i]));
-      }
-    }
-    std::printf(
-        "braced, shift %d: first contact %.3f m at %.3f s, mark %.3f m, end %.3f m (%.3f m on, "
-        "%s), lowest point at most %.3f m\n",
-        k, r.out.first_contact_x_m, r.out.first_contact_time_s, r.out.distance_m, r.rest_x_m,
-        r.rest_x_m - r.out.first_contact_x_m, r.rested ? "at rest" : "still moving",
-        r.lowest_top_m);
-    std::fflush(stdout);
-    out.push_back(r);
+    const Outcome landed = simulate_landing(body, shifted, constant_controls(body, 0.0), &trace);
+    out.push_back(braced_from(body, landed, trace.body));
+    print_braced(("braced, shift " + std::to_string(k)).c_str(), out.back());
   }
   return out;
 }
@@ -234,6 +250,66 @@ TEST(LandingLong, DISABLED_BracedLandingComesToRestNearItsMark) {
   testing::Test::RecordProperty("rest_past_contact_m", std::to_string(mean_past_m));
   EXPECT_GE(mean_past_m, 0.8);
   EXPECT_LE(mean_past_m, 1.5);
+}
+
+// The resistive-force pit (sand.mode RFT, worker/sim/rft.hpp): the same landings judged by the
+// same criteria. It has no disks, so no scatter from pit to pit: one landing each.
+struct RftLanding {
+  BodyModel body;
+  Outcome out;
+  LandingTrace trace;
+};
+RftLanding land_in_rft(RunConfig c, double excitation) {
+  c.mutable_sand()->set_mode(v1::RFT);
+  RftLanding r{build_body_model(c), {}, {}};
+  const SandModel sand = build_sand_model(c);
+  r.out = simulate_jump(r.body, &sand, constant_controls(r.body, excitation), &r.trace);
+  return r;
+}
+
+TEST(Landing, ResistiveForcePitBracedLandingNeitherBouncesNorFallsBehindItsHeels) {
+  const RftLanding l = land_in_rft(braced_config(), 0.0);
+  ASSERT_TRUE(l.out.ok) << l.out.error;
+  const Braced b = braced_from(l.body, l.out, l.trace.body);
+  print_braced("braced, resistive-force pit", b);
+  EXPECT_GE(b.out.first_contact_x_m - b.out.distance_m, 0.0);
+  EXPECT_LE(b.out.first_contact_x_m - b.out.distance_m, 0.2);
+  EXPECT_LT(b.lowest_top_m, 0.02);
+}
+
+TEST(Landing, ResistiveForcePitBracedLandingComesToRestNearItsMark) {
+  const RftLanding l = land_in_rft(braced_config(), 0.0);
+  ASSERT_TRUE(l.out.ok) << l.out.error;
+  const Braced b = braced_from(l.body, l.out, l.trace.body);
+  EXPECT_TRUE(b.rested);
+  EXPECT_GE(b.rest_x_m - b.out.first_contact_x_m, 0.8);
+  EXPECT_LE(b.rest_x_m - b.out.first_contact_x_m, 1.5);
+}
+
+TEST(Landing, ResistiveForcePitLimpBodyDoesNotBounceBackIntoTheAir) {
+  const RftLanding l = land_in_rft(config_with(v1::RFT), 0.0);
+  ASSERT_TRUE(l.out.ok) << l.out.error;
+  const FlightTrace& t = l.trace.body;
+  double low_y = 0;
+  const double rise = rise_after_coming_down(t, low_y);
+  std::printf(
+      "limp body, resistive-force pit: mark %.3f m, first contact %.3f m at %.3f s, "
+      "centre of mass at the end %.3f m, largest rise %.3f m, J3 %.0f N\n",
+      l.out.distance_m, l.out.first_contact_x_m, l.out.first_contact_time_s, t.com_m.back().x, rise,
+      l.out.peak_joint_load_N);
+  ASSERT_LT(low_y, 0.3) << "the body never came down to the sand";
+  EXPECT_LT(rise, 0.12);
+  EXPECT_LE(l.out.distance_m, l.out.first_contact_x_m);
+}
+
+TEST(Landing, ResistiveForcePitIsBitIdenticalRunToRun) {
+  const RftLanding a = land_in_rft(config_with(v1::RFT), 0.3);
+  const RftLanding b = land_in_rft(config_with(v1::RFT), 0.3);
+  ASSERT_TRUE(a.out.ok) << a.out.error;
+  EXPECT_EQ(a.out.distance_m, b.out.distance_m);
+  EXPECT_EQ(a.out.effort, b.out.effort);
+  EXPECT_EQ(a.out.peak_joint_load_N, b.out.peak_joint_load_N);
+  EXPECT_EQ(a.trace.body.q.back(), b.trace.body.q.back());
 }
 
 TEST(Landing, IsBitIdenticalRunToRun) {

@@ -9,3 +9,5 @@ longjump_simulation_test(test_granular_laws SUITE GranularLaws SOURCES test_gran
 add_executable(probe_sand probe_sand.cpp sand_lab.cpp ../landing/shifted_pits.cpp)
 target_link_libraries(probe_sand PRIVATE longjump_sim)
 longjump_target_warnings(probe_sand)
+# The resistive-force pit (sand.mode RFT) against the same laws: milliseconds, no bed.
+longjump_simulation_test(test_rft_laws SUITE RftLaws SOURCES test_rft_laws.cpp)

@@ -22,6 +22,8 @@
 #include <vector>
 
 #include "tests/sand/sand_lab.hpp"
+#include "tests/sand/scaling_laws.hpp"
+#include "tests/sand/sled_target.hpp"
 
 namespace longjump::sim {
 namespace {
@@ -52,19 +54,7 @@ double k_p(double phi_rad) {
   return t * t;
 }
 
-// Least-squares slope of log y against log x.
-double log_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const auto n = static_cast<double>(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double lx = std::log(x[i]), ly = std::log(y[i]);
-    sx += lx;
-    sy += ly;
-    sxx += lx * lx;
-    sxy += lx * ly;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
+using scaling::log_slope;
 
 // Peak friction angle of the loose bed, biaxial at 5 kPa (the stress under a lying body), over
 // `samples` samples 0.5 m wide cut side by side from the bed.
@@ -194,22 +184,8 @@ void expect_uehara_scaling(int positions, bool check_density) {
       sum += lab::impact(default_sand(), kRadius, ratio, h, 0.6 + 0.45 * k).depth_m;
     return sum / positions;
   };
-  std::vector<double> drop, depth;
-  for (const double h : {0.05, 0.2, 0.8}) {
-    const double d = mean_depth(1.0, h);
-    std::printf("impact: density ratio 1, h %.2f m: depth %.4f m\n", h, d);
-    drop.push_back(h + d);
-    depth.push_back(d);
-  }
-  std::vector<double> ratio, depth_r;
-  for (const double r : {0.5, 1.0, 2.0, 4.0}) {
-    const double d = r == 1.0 ? depth[1] : mean_depth(r, 0.2);
-    std::printf("impact: density ratio %.1f, h 0.2 m: depth %.4f m\n", r, d);
-    ratio.push_back(r);
-    depth_r.push_back(d);
-  }
-  const double a = log_slope(drop, depth), b = log_slope(ratio, depth_r);
-  std::printf("impact: d ~ H^%.3f rho^%.3f\n", a, b);
+  const scaling::ImpactExponents e = scaling::impact_exponents(mean_depth, "impact");
+  const double a = e.drop, b = e.density;
   testing::Test::RecordProperty("H_exponent", std::to_string(a));
   testing::Test::RecordProperty("rho_exponent", std::to_string(b));
   EXPECT_NEAR(a, 1.0 / 3.0, 0.07);
@@ -446,12 +422,7 @@ void expect_sled(int positions) {
         "sled %d: deepest %.3f m, at rest %.3f m after %.2f m (stopped %d), rebound %.2f "
         "m/s\n",
         k, s.max_sink_m, s.final_sink_m, s.distance_m, s.stopped, s.rebound_mps);
-    EXPECT_TRUE(s.stopped);
-    EXPECT_GE(s.max_sink_m, 0.03 / 1.5);
-    EXPECT_LE(s.max_sink_m, 0.08 * 1.5);
-    EXPECT_GE(s.distance_m, 0.6 / 1.5);
-    EXPECT_LE(s.distance_m, 1.0 * 1.5);
-    EXPECT_LT(s.rebound_mps, 0.5);
+    expect_sled_meets_its_target(s.stopped, s.max_sink_m, s.distance_m, s.rebound_mps);
   }
 }
 // Not met, narrowly: on the latching bed it sinks 1.8-2.0 cm over four positions (at least 2 cm

@@ -21,6 +21,7 @@ longjump_test(test_body LABEL unit SOURCES test_body.cpp LIBS longjump_sim)
 longjump_test(test_dem LABEL unit SOURCES test_dem.cpp LIBS longjump_sim)
 longjump_test(test_sand_bed LABEL unit SOURCES test_sand_bed.cpp LIBS longjump_sim)
 longjump_test(test_capsule_contact LABEL unit SOURCES test_capsule_contact.cpp LIBS longjump_sim)
+longjump_test(test_rft LABEL unit SOURCES test_rft.cpp LIBS longjump_sim)
 # The report's pure parts; its page is read back with libxml2 (deploy/install-deps.sh).
 find_package(LibXml2 REQUIRED)
 longjump_test(test_report LABEL unit SOURCES test_report.cpp

@@ -123,5 +123,54 @@ TEST(SandBed, TheLatchingRatioIsCheckedAndSetsTheStep) {
   }
 }
 
+// sand.mode RFT builds no bed (nothing to settle) and takes the resistive-force law from the
+// config; each of its fields is checked in every mode, naming the field and the value.
+TEST(SandBed, TheResistiveForcePitHasNoBedAndItsLawIsChecked) {
+  RunConfig c = make_effective(load_preset("paper-case1"));
+  // Left unset by make_effective: the hash of a config from before the fields is unchanged.
+  EXPECT_FALSE(c.sand().has_rft_scale_n_per_m3());
+  EXPECT_FALSE(c.sand().has_rft_dynamic_coefficient());
+  EXPECT_FALSE(c.sand().has_rft_bulk_density_kg_m3());
+  EXPECT_FALSE(c.sand().has_rft_regularisation_speed_mps());
+  EXPECT_EQ(build_sand_model(c, false).rft.scale_N_per_m3, 4.67e5);  // the default
+  c.mutable_sand()->set_mode(v1::RFT);
+  c.mutable_sand()->set_rft_scale_n_per_m3(3e5);
+  const SandModel rft = build_sand_model(c);  // settles nothing: no disks
+  EXPECT_EQ(rft.mode, v1::RFT);
+  EXPECT_TRUE(rft.block.particles.x.empty());
+  EXPECT_EQ(rft.rft.scale_N_per_m3, 3e5);
+  EXPECT_EQ(rft.pit_start_m, c.sand().pit_start_m());
+  struct Bad {
+    const char* field;
+    void (*set)(v1::SandConfig&);
+    const char* value;
+  };
+  const Bad bad[] = {
+      {"sand.rft_scale_N_per_m3", [](v1::SandConfig& s) { s.set_rft_scale_n_per_m3(-1); }, "-1"},
+      {"sand.rft_dynamic_coefficient",
+       [](v1::SandConfig& s) { s.set_rft_dynamic_coefficient(-0.5); }, "-0.5"},
+      {"sand.rft_bulk_density_kg_m3", [](v1::SandConfig& s) { s.set_rft_bulk_density_kg_m3(0); },
+       "0"},
+      {"sand.rft_regularisation_speed_mps",
+       [](v1::SandConfig& s) { s.set_rft_regularisation_speed_mps(0); }, "0"},
+  };
+  for (const v1::SandMode mode : {v1::RFT, v1::FLOATING}) {
+    for (const Bad& b : bad) {
+      RunConfig wrong = c;
+      wrong.mutable_sand()->set_mode(mode);
+      b.set(*wrong.mutable_sand());
+      try {
+        build_sand_model(wrong, false);
+        ADD_FAILURE() << b.field << " = " << b.value << " was accepted";
+      } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find(std::string(b.field) + " = " + b.value),
+                  std::string::npos)
+            << e.what();
+      }
+    }
+  }
+  EXPECT_EQ(parse_sand_mode("rft"), v1::RFT);
+}
+
 }  // namespace
 }  // namespace longjump::sim::dem

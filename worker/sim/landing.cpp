@@ -7,35 +7,9 @@
 #include <limits>
 #include <optional>
 
+#include "worker/sim/body_capsules.hpp"
+
 namespace longjump::sim {
-namespace {
-
-// Segment s as a kinematic capsule of the sand after moving rigidly for tau with the velocities v
-// from the positions q (3 per segment), its reaction scaled to the segment's breadth.
-dem::KinematicCapsule capsule_at(const BodyModel& body, const SandModel& sand, std::size_t s,
-                                 const double* q, const double* v, double tau) {
-  const Segment& seg = body.segments[s];
-  const double* qs = q + 3 * s;
-  const double* vs = v + 3 * s;
-  const double x = qs[0] + vs[0] * tau, y = qs[1] + vs[1] * tau;
-  const double angle = seg.rest_direction_rad + qs[2] + vs[2] * tau;
-  const double c = std::cos(angle), sn = std::sin(angle);
-  const double back = -seg.com_from_proximal_m, front = seg.length_m - seg.com_from_proximal_m;
-  return {x + back * c,
-          y + back * sn,
-          x + front * c,
-          y + front * sn,
-          seg.capsule_radius_m,
-          x,
-          y,
-          vs[0],
-          vs[1],
-          vs[2],
-          sand.body.scale_for(seg.contact_width_m),
-          sand.body.footprint_for(seg.contact_width_m)};
-}
-
-}  // namespace
 
 Outcome simulate_landing(const BodyModel& body, const SandModel& sand, const Controls& controls,
                          LandingTrace* trace, bool profile, const Deadline* deadline) {
@@ -159,6 +133,11 @@ Outcome simulate_landing(const BodyModel& body, const SandModel& sand, const Con
       trace->frames.push_back(pit->snapshot(state.t_s));
     }
   }
+  finish_landing(out, monitor, state);
+  return out;
+}
+
+void finish_landing(Outcome& out, const StepMonitor& monitor, const BodyState& final_state) {
   if (out.error.empty() && !out.touched) {
     out.error = "the body never touched the sand within simulation.duration_s";
   }
@@ -166,8 +145,7 @@ Outcome simulate_landing(const BodyModel& body, const SandModel& sand, const Con
   out.peak_joint_load_N = monitor.peak_joint_load_N();
   out.max_joint_separation_m = monitor.max_joint_separation_m();
   if (!out.touched) out.distance_m = 0;
-  out.effort = monitor.effort(state);
-  return out;
+  out.effort = monitor.effort(final_state);
 }
 
 }  // namespace longjump::sim

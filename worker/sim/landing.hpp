@@ -37,4 +37,8 @@ Outcome simulate_landing(const BodyModel& body, const SandModel& sand, const Con
                          LandingTrace* trace, bool profile = false,
                          const Deadline* deadline = nullptr);
 
+/// The end of any landing loop (this one, the resistive-force pit's): a landing that never
+/// touched the sand fails saying so, and the monitor's J2, J3 and drift go into the outcome.
+void finish_landing(Outcome& out, const StepMonitor& monitor, const BodyState& final_state);
+
 }  // namespace longjump::sim

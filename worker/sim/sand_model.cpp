@@ -9,6 +9,28 @@ namespace {
   fail_field(field, field_value_text(value), allowed);
 }
 
+// The resistive-force law (sand.rft_*), checked in every mode: a bad value is an error wherever it
+// is. Its fields are left unset by make_effective, so that the hash of a config written before
+// they existed is unchanged; their defaults are here, and only here. Sources: docs/model.md, "The
+// resistive-force pit"; the calibrations in tests/sand/test_rft_laws.cpp.
+rft::Law rft_law(const v1::SandConfig& c) {
+  rft::Law law;
+  // zeta: the DEM bed's 0.3 x 0.6 m footprint bearing, 28 kPa averaged over 2-10 cm, / 6 cm [M].
+  law.scale_N_per_m3 = c.has_rft_scale_n_per_m3() ? c.rft_scale_n_per_m3() : 4.67e5;
+  // C: the fast drag's published 1-2, its middle for a half-buried lying capsule (2/3 of C) [M].
+  law.dynamic_coefficient = c.has_rft_dynamic_coefficient() ? c.rft_dynamic_coefficient() : 2.25;
+  // Raked pit sand, 1600-1650 kg/m^3 [R].
+  law.bulk_density_kg_m3 = c.has_rft_bulk_density_kg_m3() ? c.rft_bulk_density_kg_m3() : 1640;
+  law.regularisation_speed_mps =
+      c.has_rft_regularisation_speed_mps() ? c.rft_regularisation_speed_mps() : 0.02;
+  require_positive("sand.rft_scale_N_per_m3", law.scale_N_per_m3);
+  if (!(law.dynamic_coefficient >= 0 && std::isfinite(law.dynamic_coefficient)))
+    fail("sand.rft_dynamic_coefficient", law.dynamic_coefficient, "a finite number >= 0");
+  require_positive("sand.rft_bulk_density_kg_m3", law.bulk_density_kg_m3);
+  require_positive("sand.rft_regularisation_speed_mps", law.regularisation_speed_mps);
+  return law;
+}
+
 }  // namespace
 
 SandModel build_sand_model(const RunConfig& effective, bool settle) {
@@ -60,6 +82,10 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   m.body.width_scale = c.body_width_m() / c.out_of_plane_depth_m();
   m.body.slab_depth_m = c.out_of_plane_depth_m();
   m.body.plane_strain_correction = c.plane_strain_correction();
+  m.gravity_mps2 = effective.body().gravity_mps2();
+  m.pit_start_m = c.pit_start_m();
+  m.rft = rft_law(c);
+  if (m.mode == v1::RFT) return m;  // no bed; like the floating window, no far end
 
   dem::BedSpec spec;
   spec.length_m = c.window_length_m();
@@ -74,7 +100,6 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   spec.settle_speed_mps = c.settle_speed_mps();
   spec.seed = c.bed_seed();
   spec.pour_friction = c.pour_friction();
-  m.gravity_mps2 = spec.gravity_mps2;
   // The step resolves the stiffest contact of the lightest disk: disk-disk (reduced mass m/2)
   // or disk-body (the body is far heavier: reduced mass m).
   const double light = dem::disk_mass_kg(spec, spec.min_radius_m);
@@ -104,7 +129,6 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
     m.column_of[i] = static_cast<std::uint32_t>(
         std::min(m.columns - 1, static_cast<std::size_t>(x / m.column_width_m)));
   }
-  m.pit_start_m = c.pit_start_m();
   m.pit_length_m = std::ceil(c.pit_length_m() / spec.length_m) * spec.length_m;
   m.window_lead_m = c.window_lead_m();
   m.window_rear_margin_m = c.window_rear_margin_m();

@@ -17,6 +17,7 @@
 #include "common/config.hpp"
 #include "worker/sim/dem/capsule_contact.hpp"
 #include "worker/sim/dem/settled_bed.hpp"
+#include "worker/sim/rft.hpp"
 
 namespace longjump::sim {
 
@@ -30,6 +31,10 @@ struct BodySandContact {
   double scale_for(double width_m) const {
     return width_m > 0 ? width_m / slab_depth_m : width_scale;
   }
+  /// The breadth across the body of a segment `width_m` across (0: the body's width).
+  double breadth_for(double width_m) const {
+    return width_m > 0 ? width_m : width_scale * slab_depth_m;
+  }
   /// The footprint width a segment `width_m` across corrects its side's reaction to
   /// (dem::plane_strain_factor), 0 with the correction off.
   double footprint_for(double width_m) const {
@@ -41,6 +46,7 @@ struct SandModel {
   v1::SandMode mode = v1::NONE;
   dem::ContactParams contact;
   BodySandContact body;
+  rft::Law rft;           // RFT: the resistive-force law (no bed, no disks)
   dem::BedSpec bed_spec;  // what the block is settled from (its length is the window's)
   dem::SettledBed block;  // x in [0, block length], y in [-depth, 0]
   std::size_t columns = 1;
@@ -60,7 +66,8 @@ struct SandModel {
 };
 
 /// Builds the sand of an effective longjump config with sand.mode FLOATING or FULL, settling the
-/// bed unless `settle` is false (validation only). Throws ConfigError naming the field.
+/// bed unless `settle` is false (validation only), or RFT (no bed). Throws ConfigError naming the
+/// field.
 SandModel build_sand_model(const RunConfig& effective, bool settle = true);
 
 }  // namespace longjump::sim
