@@ -104,11 +104,18 @@ std::string animation_json(const RunConfig& config, const SolutionFiles& s,
   };
   j["frames"] = nlohmann::ordered_json::array();
   j["sand"] = nlohmann::ordered_json::array();
-  const double first_t = kept.empty() ? time.back() : s.frames[kept.front()].t_s;
-  for (double t = std::max(0.0, first_t - o.lead_s); t < first_t - 1e-9; t += o.lead_interval_s) {
+  // Without sand frames (sand.mode RFT or NONE: no disks) the body alone, from the lead before
+  // its first contact to the end.
+  const double first_t = !kept.empty()    ? s.frames[kept.front()].t_s
+                         : s.touched_down ? s.first_contact_time_s
+                                          : time.back();
+  const double last_t = kept.empty() ? time.back() : first_t;
+  for (double t = std::max(0.0, first_t - o.lead_s); t < last_t - 1e-9; t += o.lead_interval_s) {
     j["frames"].push_back(
         {{"t", std::round(t * 1e4) / 1e4}, {"sand", kept.empty() ? -1 : 0}, {"body", body_at(t)}});
   }
+  if (kept.empty())
+    j["frames"].push_back({{"t", time.back()}, {"sand", -1}, {"body", body_at(time.back())}});
   for (std::size_t k = 0; k < kept.size(); ++k) {
     const SandFrame& f = s.frames[kept[k]];
     j["sand"].push_back(pack(f, x0, o.speed_scale_mps));

@@ -7,7 +7,8 @@
 // as 16-bit integers from an origin, the radius in tenths of a millimetre and the speed in 255ths
 // of `speed_scale_mps` as bytes), base64-encoded: about 8 characters a disk, 1.3 MB for a landing
 // of 66 frames of 2400 disks. Before the first sand frame, body-only frames every 20 ms over
-// `lead_s` show the approach, over the sand of the first frame.
+// `lead_s` show the approach, over the sand of the first frame. Without sand frames (sand.mode RFT
+// or NONE) the body alone, every 20 ms from `lead_s` before its first contact to the end.
 //
 // Pure: traces in, JSON text out.
 #pragma once

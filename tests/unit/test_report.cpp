@@ -154,6 +154,20 @@ TEST(Animation, PacksEveryDiskToAMillimetreAndTheSpeedToA255th) {
   EXPECT_DOUBLE_EQ(back.speed_mps[2], 3.0);  // faster than the scale: its last colour
 }
 
+// Without sand (sand.mode RFT or NONE) the body alone, every 20 ms from 0.3 s before its first
+// contact (0.72 s) to the motion's end (0.74 s), and the end itself.
+TEST(Animation, WithoutSandTheBodyAloneCoversTheWholeLanding) {
+  const RunConfig config = longjump_config({v1::DISTANCE, v1::EFFORT});
+  SolutionFiles f = tiny_solution(config);
+  f.frames.clear();
+  const auto j = nlohmann::json::parse(animation_json(config, f));
+  EXPECT_TRUE(j["sand"].empty());
+  ASSERT_EQ(j["frames"].size(), 16u + 1u);  // 0.42, 0.44, ..., 0.72, then 0.74
+  EXPECT_NEAR(j["frames"].front()["t"].get<double>(), 0.42, 1e-9);
+  EXPECT_NEAR(j["frames"].back()["t"].get<double>(), 0.74, 1e-9);
+  for (const auto& frame : j["frames"]) EXPECT_EQ(frame["sand"].get<int>(), -1);
+}
+
 const xmlChar* xml(const char* text) {
   return reinterpret_cast<const xmlChar*>(text);
 }
