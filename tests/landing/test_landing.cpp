@@ -203,18 +203,13 @@ std::vector<Braced> land_braced(int shifts) {
   const RunConfig c = braced_config();
   const BodyModel body = build_body_model(c);
   const SandModel sand = build_sand_model(c);
-  double diameter = 0;
-  for (const double r : sand.block.particles.radius)
-    diameter += 2 * r / static_cast<double>(sand.block.particles.size());
   std::vector<Braced> out;
-  for (int k = 0; k < shifts; ++k) {
-    SandModel shifted = sand;
-    shifted.pit_start_m += diameter * k / shifts;
-    LandingTrace trace;
-    trace.frame_interval_s = 1e9;  // the body's trace only
-    const Outcome landed = simulate_landing(body, shifted, constant_controls(body, 0.0), &trace);
-    out.push_back(braced_from(body, landed, trace.body));
-    print_braced(("braced, shift " + std::to_string(k)).c_str(), out.back());
+  int k = 0;
+  for (const testing_pits::Landed& l :
+       testing_pits::land_on_shifted_pits(body, sand, constant_controls(body, 0.0), shifts,
+                                          testing_pits::mean_disk_diameter_m(sand))) {
+    out.push_back(braced_from(body, l.out, l.body));
+    print_braced(("braced, shift " + std::to_string(k++)).c_str(), out.back());
   }
   return out;
 }
@@ -341,39 +336,21 @@ TEST(Landing, IsBitIdenticalRunToRun) {
 // more than 2.5 standard errors apart, with both signs.
 // A window that laid its sand wrong (a gap, a step, a frozen face in the way, sand taken from
 // under the body) would stop or trip the slide elsewhere, or load the joints differently.
-struct Landings {
-  std::vector<Outcome> runs;
-  std::vector<double> rest_x_m;  // the centre of mass at the end
-  std::vector<double> J3_N;
-  double mean_J3_N = 0, mean_rest_x_m = 0;
-  double particle_steps = 0;
-};
-
+using testing_pits::Landings;
 using testing_pits::standard_error_of_difference;
 
-Landings land_on_shifted_pits(const PitSetup& setup, const Controls& controls, int shifts) {
-  Landings out;
-  double diameter = 0;
-  for (const double r : setup.sand.block.particles.radius)
-    diameter += 2 * r / static_cast<double>(setup.sand.block.particles.size());
-  for (int k = 0; k < shifts; ++k) {
-    SandModel shifted = setup.sand;
-    shifted.pit_start_m += diameter * k / shifts;
-    LandingTrace trace;
-    trace.frame_interval_s = 1e9;  // the body's trace only (and the first and last frames)
-    out.runs.push_back(simulate_landing(setup.body, shifted, controls, &trace));
-    out.rest_x_m.push_back(trace.body.com_m.empty() ? 0.0 : trace.body.com_m.back().x);
-    out.J3_N.push_back(out.runs.back().peak_joint_load_N);
-    out.mean_J3_N += out.J3_N.back() / shifts;
-    out.mean_rest_x_m += out.rest_x_m.back() / shifts;
-    out.particle_steps += static_cast<double>(out.runs.back().particle_steps);
-  }
-  return out;
+Landings land_on_shifted_pits(const PitSetup& setup, const Controls& controls, int shifts,
+                              const char* label) {
+  return testing_pits::summarise(
+      testing_pits::land_on_shifted_pits(setup.body, setup.sand, controls, shifts,
+                                         testing_pits::mean_disk_diameter_m(setup.sand)),
+      label);
 }
 
 void expect_floating_matches_full(const Controls& controls, const std::string& name, int shifts) {
-  const Landings f = land_on_shifted_pits(floating(), controls, shifts);
-  const Landings p = land_on_shifted_pits(full(), controls, shifts);
+  const Landings f =
+      land_on_shifted_pits(floating(), controls, shifts, (name + ", floating").c_str());
+  const Landings p = land_on_shifted_pits(full(), controls, shifts, (name + ", full").c_str());
   for (int k = 0; k < shifts; ++k) {
     const auto i = static_cast<std::size_t>(k);
     const Outcome& a = f.runs[i];
@@ -390,7 +367,7 @@ void expect_floating_matches_full(const Controls& controls, const std::string& n
       standard_error_of_difference(f.rest_x_m, f.mean_rest_x_m, p.rest_x_m, p.mean_rest_x_m);
   const double j3_se = standard_error_of_difference(f.J3_N, f.mean_J3_N, p.J3_N, p.mean_J3_N);
   // What the window saves (printed, not tested: it follows from the particle counts; bench/).
-  const double cost_ratio = p.particle_steps / f.particle_steps;
+  const double cost_ratio = p.mean_particle_steps / f.mean_particle_steps;
   std::printf(
       "%s: mean J3 floating %.0f N, full %.0f N (%+.1f %%, standard error of the difference %.0f "
       "N); mean rest floating %.3f m, full %.3f m (standard error of the difference %.3f m); "
