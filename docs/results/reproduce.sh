@@ -13,12 +13,16 @@
 # a later run with a larger count continues it. WORKERS (default 2) local workers per run.
 # CASES (default "paper-case1 paper-case2") picks the cases. A case whose run directory holds no
 # checkpoint continues from the one committed in docs/results/<case>/checkpoints/, so each
-# sitting adds generations to the committed run. The PNG figures need Debian's
-# chromium (deploy/install-deps.sh installs it).
+# sitting adds generations to the committed run. SAND=rft runs the cases in the resistive-force
+# pit (--sand rft) into docs/results/rft/<case> (RUN_DIR default results/paper-rft). The PNG
+# figures need Debian's chromium (deploy/install-deps.sh installs it).
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
 build="${1:-$repo/build}"
-runs="${2:-$repo/results/paper}"
+sand="${SAND:-}"
+runs="${2:-$repo/results/paper${sand:+-$sand}}"
+sand_flags=()
+[[ -z "$sand" ]] || sand_flags=(--sand "$sand")
 generations="${GENERATIONS:-200}"
 workers="${WORKERS:-2}"
 cases="${CASES:-paper-case1 paper-case2}"
@@ -35,7 +39,7 @@ screenshot() {
 
 for case in $cases; do
   run="$runs/$case"
-  dest="$repo/docs/results/$case"
+  dest="$repo/docs/results/${sand:+$sand/}$case"
   # A committed run is continued, not begun again: its newest checkpoint seeds a run directory
   # that holds none (a checkpoint holds the whole run: archive, history, failures, cache).
   if [[ ! -d "$run/checkpoints" && -d "$dest/checkpoints" ]]; then
@@ -43,8 +47,8 @@ for case in $cases; do
     cp "$dest/checkpoints/"*.ckpt "$run/checkpoints/"
     echo "reproduce: $case continues from the committed checkpoint"
   fi
-  "$master" --preset "$case" --seed 1 --generations "$generations" --local-workers "$workers" \
-    --out "$run" --resume-if-present
+  "$master" --preset "$case" "${sand_flags[@]}" --seed 1 --generations "$generations" \
+    --local-workers "$workers" --out "$run" --resume-if-present
   # A run that reached its generations has written its full report; one stopped sooner (Ctrl-C)
   # has the light one, so it is written here (the selected solutions simulated again).
   last="$(tail -n 1 "$run/history.csv" | cut -d, -f1)"
