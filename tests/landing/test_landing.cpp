@@ -228,8 +228,11 @@ TEST(Landing, BracedLandingNeitherBouncesNorFallsBehindItsHeels) {
   }
 }
 
-// Not met, on twelve pits: the body ends 0.35-0.82 m past the first contact, a mean of 0.56 m
-// (a standard error of 0.05 m), half of them still rocking slowly on their seats at 2 s
+// Not met, on twelve pits: the body ends 0.35-0.82 m past the first contact, a mean of 0.56 m.
+// Its centre of mass gets 0.81-0.88 m past the first contact at 1.1-1.3 s (as far as in the
+// resistive-force pit, which meets the target), then sits down behind the feet or falls back
+// (bench/RESULTS.md, "Nor is the heap what stops the braced landing short"). The mean's
+// standard error is 0.05 m; half of the twelve still rock slowly on their seats at 2 s
 // (2026-12-24). Chaotic between its two endings: three of these pits gave 0.25-0.55 m before the
 // latching contact stopped pulling, and 0.52-1.63 m (a mean of 0.94) after it, at the sand's
 // former step of t_c / 20 (2026-12-23).
