@@ -136,10 +136,13 @@ std::string landing_svg(const sim::BodyModel& model, const sim::LandingTrace& tr
 
   // The sequence over the sand at the end.
   const Panel seq{x0, kMarginPx, kMarginPx, top};
+  // Without disks (sand.mode RFT or NONE) only the surface's line is drawn.
+  const bool sand_drawn = !trace.frames.empty() || !trace.marks.empty();
   svg.add(
       "<text x=\"%.0f\" y=\"%.0f\" font-size=\"14\">Landing: the body every %.0f ms from "
-      "%.2f s (light) to %.2f s (dark) over the sand at the end</text>\n",
-      kMarginPx, kMarginPx - 10, interval * 1000, body.time_s[shown.front()], t_end);
+      "%.2f s (light) to %.2f s (dark) %s</text>\n",
+      kMarginPx, kMarginPx - 10, interval * 1000, body.time_s[shown.front()], t_end,
+      sand_drawn ? "over the sand at the end" : "over the sand's level surface");
   svg.add(
       "<line class=\"surface\" x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
       "stroke=\"#999\"/>\n",
