@@ -7,8 +7,8 @@
 // leads its motion into the sand feels, per unit area,
 //
 //   static:  zeta |z| (alpha_x, alpha_z)(beta, gamma)   (Li, Zhang & Goldman 2013, Science 339,
-//            1408: the generic coefficients of its supplement's eq. S2, scaled by one factor
-//            zeta for a given sand);
+//            1408: the generic coefficients of its supplementary materials, scaled by one
+//            factor zeta for a given sand);
 //   inertial: C rho (v . n)^2 against its normal, the granular inertial drag that dominates at
 //            landing speeds (Katsuragi & Durian 2007, Nature Physics 3, 420; added to RFT as in
 //            Agarwal et al. 2021, Science Advances 7, eabe0631),
@@ -20,7 +20,9 @@
 //
 // What it leaves out (by construction of RFT): the surface's memory (a heel's trough, the heap
 // ahead of a ploughing segment: every element meets level, undisturbed sand), elasticity (no
-// rebound), and the width of a footing (the stress is local).
+// rebound), the width of a footing (the stress is local), and the Coulomb friction of a face
+// sliding along the sand (a face bears only while it moves into the sand, so a trunk skimming
+// the surface slides at about 0.16 g: bench/RESULTS.md, "The resistive-force pit").
 //
 // Must never: allocate, do I/O, or throw (it runs for every capsule at every body step).
 #pragma once
