@@ -7,12 +7,16 @@ RUN_DIR is a run directory after `longjump-master report RUN_DIR` (it holds solu
 with the selected solutions simulated again: objectives.json, motion.sto, activations.sto,
 joint_forces.sto). For each selected solution it prints what the paper's findings are about:
 when and where it lands, the trunk's and knee's angles at first contact, where the hips end,
-the lower-limb activations before contact, in the first 0.2 s after it and from then to the end
-of the controls (1.2 s), and the peaks of the 30 ms mean axial force at hip, knee and ankle.
+which body part meets the sand first (each segment's capsule from the run's config.textproto
+placed by motion.sto), the lower-limb activations before contact, in the first 0.2 s after it
+and from then to the end of the controls (1.2 s), and the peaks of the 30 ms mean axial force at
+hip, knee and ankle.
 Standard library only: the .sto files are OpenSim storage (a header, `endheader`, then a table).
 """
 import json
+import math
 import pathlib
+import re
 import sys
 
 CONTROLS_END_S = 1.2   # the paper's control span (docs/genome.md)
@@ -28,6 +32,31 @@ def read_sto(path):
     names = table[0].split("\t")
     rows = [[float(v) for v in line.split("\t")] for line in table[1:] if line.strip()]
     return {name: [row[i] for row in rows] for i, name in enumerate(names)}
+
+
+def read_segments(config_path):
+    """Each body segment's name, length, centre of mass from its proximal end and capsule radius,
+    from an effective config.textproto (every field written out)."""
+    text = pathlib.Path(config_path).read_text()
+    segments = []
+    for block in re.findall(r"segments \{(.*?)\n  \}", text, re.S):
+        field = lambda name: re.search(name + r": (\S+)", block).group(1)
+        segments.append({"name": field("name").strip('"'), "length": float(field("length_m")),
+                         "com": float(field("com_from_proximal_m")),
+                         "radius": float(field("capsule_radius_m"))})
+    return segments
+
+
+def lowest_point(segment, motion, row):
+    """The x and y of the segment's capsule's lowest point in motion.sto's row (its centre of
+    mass and absolute angle in degrees)."""
+    name = segment["name"]
+    x, y = motion[name + "_x"][row], motion[name + "_y"][row]
+    a = math.radians(motion[name + "_angle"][row])
+    ends = [(x + d * math.cos(a), y + d * math.sin(a))
+            for d in (-segment["com"], segment["length"] - segment["com"])]
+    ex, ey = min(ends, key=lambda e: e[1])
+    return ex, ey - segment["radius"]
 
 
 def mean_over(series, times, t0, t1):
@@ -62,7 +91,7 @@ def peaks(series, times, after_s, fraction=0.6):
     return found
 
 
-def summarise(solution):
+def summarise(solution, segments):
     objectives = json.loads((solution / "objectives.json").read_text())
     motion = read_sto(solution / "motion.sto")
     activations = read_sto(solution / "activations.sto")
@@ -77,6 +106,13 @@ def summarise(solution):
     print(f"  at contact: trunk {motion['upper_body_angle'][at_contact]:.0f} deg from the "
           f"horizontal (90 upright), knee {motion['knee_joint_angle'][at_contact]:.0f} deg, hip "
           f"{motion['hip_joint_angle'][at_contact]:.0f} deg")
+    # The first sample at or after the first contact: which capsule reaches lowest, and where.
+    row = next(i for i in range(len(t)) if t[i] >= contact - 1e-9)
+    low = {seg["name"]: lowest_point(seg, motion, row) for seg in segments}
+    first = min(low, key=lambda name: low[name][1])
+    print(f"  first in the sand at {t[row]:.3f} s: {first} (lowest point at x = "
+          f"{low[first][0]:.2f} m, {low[first][1]:.3f} m); foot {low['foot'][0]:.2f} m, "
+          f"{low['foot'][1]:.3f} m; toe {low['toe'][0]:.2f} m, {low['toe'][1]:.3f} m")
     end = len(t) - 1
     print(f"  at the end ({t[end]:.2f} s): thigh centre {motion['thigh_y'][end]:.3f} m above the "
           f"surface, trunk at x = {motion['upper_body_x'][end]:.2f} m, "
@@ -104,8 +140,9 @@ def main():
     solutions = sorted(p for p in (run / "solutions").iterdir() if p.is_dir())
     if not solutions:
         sys.exit(f"summarise: no solutions in {run}/solutions (run `longjump-master report {run}`)")
+    segments = read_segments(run / "config.textproto")
     for solution in solutions:
-        summarise(solution)
+        summarise(solution, segments)
 
 
 if __name__ == "__main__":
