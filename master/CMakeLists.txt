@@ -23,6 +23,7 @@ longjump_target_warnings(longjump_metrics)
 # of one incoming message, the drop counters (and the evaluation latency, from the metrics), the
 # checkpoint codec. What tests/fuzz links.
 add_library(longjump_master_core STATIC
+  checkpoint_checksum.cpp
   checkpoint_content.cpp
   checkpoint_store.cpp
   drop_log.cpp

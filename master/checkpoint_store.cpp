@@ -12,6 +12,7 @@
 #include <limits>
 #include <sstream>
 
+#include "master/checkpoint_checksum.hpp"
 #include "master/checkpoint_content.hpp"
 
 namespace longjump {
@@ -22,26 +23,16 @@ constexpr std::size_t kHeaderBytes = 8 + 8 + 32;
 constexpr std::string_view kPrefix = "gen-";
 constexpr std::string_view kSuffix = ".ckpt";
 
-// BLAKE2b-256 of the concatenated parts.
-std::array<unsigned char, 32> digest_of(std::span<const std::string_view> parts) {
-  std::array<unsigned char, 32> digest{};
-  crypto_generichash_state state;
-  crypto_generichash_init(&state, nullptr, 0, digest.size());
-  for (const std::string_view part : parts) {
-    crypto_generichash_update(&state, reinterpret_cast<const unsigned char*>(part.data()),
-                              part.size());
-  }
-  crypto_generichash_final(&state, digest.data(), digest.size());
-  return digest;
-}
-
 // The magic, the payload's length and its checksum: what precedes the payload in the file.
-std::string frame_header(std::span<const std::string_view> payload_parts) {
+// `checksum` has digested the payload's first `digested` parts; the others are added to a copy.
+std::string frame_header(std::span<const std::string_view> payload_parts,
+                         CheckpointChecksum checksum, std::size_t digested) {
   std::string bytes(kMagic);
   std::uint64_t length = 0;
   for (const std::string_view part : payload_parts) length += part.size();
   for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<char>((length >> (8 * i)) & 0xFF));
-  const auto digest = digest_of(payload_parts);
+  for (std::size_t k = digested; k < payload_parts.size(); ++k) checksum.update(payload_parts[k]);
+  const auto digest = checksum.digest();
   bytes.append(reinterpret_cast<const char*>(digest.data()), digest.size());
   return bytes;
 }
@@ -83,7 +74,7 @@ std::string encode_checkpoint(const v1::Checkpoint& checkpoint) {
 }
 
 std::string frame_checkpoint_payload(std::string_view payload) {
-  std::string bytes = frame_header(std::span<const std::string_view>(&payload, 1));
+  std::string bytes = frame_header(std::span<const std::string_view>(&payload, 1), {}, 0);
   bytes += payload;
   return bytes;
 }
@@ -114,7 +105,9 @@ v1::Checkpoint decode_checkpoint(std::string_view bytes) {
     throw CheckpointError("length mismatch: header says " + std::to_string(length) +
                           " payload bytes, file has " + std::to_string(payload.size()));
   }
-  const auto digest = digest_of(std::span<const std::string_view>(&payload, 1));
+  CheckpointChecksum checksum;
+  checksum.update(payload);
+  const auto digest = checksum.digest();
   if (std::memcmp(digest.data(), bytes.data() + 16, digest.size()) != 0) {
     throw CheckpointError("checksum mismatch: the file is corrupt");
   }
@@ -195,13 +188,17 @@ std::vector<std::filesystem::path> CheckpointStore::files() const {
 void CheckpointStore::write(const v1::Checkpoint& checkpoint) {
   const std::string payload = serialise(checkpoint);
   const std::string_view part = payload;
-  write(checkpoint.completed_generations(), std::span<const std::string_view>(&part, 1));
+  CheckpointChecksum checksum;
+  checksum.update(part);
+  write(checkpoint.completed_generations(), std::span<const std::string_view>(&part, 1), checksum);
 }
 
 void CheckpointStore::write(unsigned completed_generations,
-                            std::span<const std::string_view> payload_parts) {
+                            std::span<const std::string_view> payload_parts,
+                            const CheckpointChecksum& first_part_checksum) {
   std::filesystem::create_directories(directory_);
-  const std::string header = frame_header(payload_parts);
+  const std::string header =
+      frame_header(payload_parts, first_part_checksum, payload_parts.empty() ? 0 : 1);
   std::vector<std::string_view> parts{header};
   parts.insert(parts.end(), payload_parts.begin(), payload_parts.end());
   write_file_atomically(directory_ / generation_file_name(completed_generations), parts);

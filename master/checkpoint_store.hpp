@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "longjump/v1/checkpoint.pb.h"
+#include "master/checkpoint_checksum.hpp"
 
 namespace longjump {
 
@@ -57,7 +58,10 @@ class CheckpointStore {
   void write(const v1::Checkpoint& checkpoint);
   /// The same, from the serialised Checkpoint of that generation given as parts to be joined
   /// (run_state.hpp's checkpoint_payload: the run's cache is written from its own bytes).
-  void write(unsigned completed_generations, std::span<const std::string_view> payload_parts);
+  /// `first_part_checksum` has digested exactly payload_parts[0] (the cache keeps it as its
+  /// records grow), so only the other parts are read for the file's checksum.
+  void write(unsigned completed_generations, std::span<const std::string_view> payload_parts,
+             const CheckpointChecksum& first_part_checksum);
 
   /// The newest checkpoint that decodes. nullopt if there are no checkpoint files at all; throws
   /// CheckpointError (listing every file and why it failed) if there are files but none is good.

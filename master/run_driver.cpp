@@ -358,8 +358,8 @@ class Run {
   void save_checkpoint() {
     try {
       const CheckpointPayload payload = checkpoint_payload(config_, hash_, state_);
-      const std::array<std::string_view, 3> parts = {payload.head, payload.cache, payload.tail};
-      store_.write(state_.completed, parts);
+      const std::array<std::string_view, 3> parts = {payload.cache, payload.head, payload.tail};
+      store_.write(state_.completed, parts, *payload.cache_checksum);
     } catch (const std::exception& e) {
       const auto kept = store_.files();
       throw RunError(fmt::format(

@@ -24,11 +24,14 @@ std::string serialised(const google::protobuf::MessageLite& m) {
   return bytes;
 }
 
-void append_record(std::string& out, const v1::Evaluation& e) {
+// Appends e's record to `out`, and the record's bytes to `checksum`, which has digested `out`.
+void append_record(std::string& out, CheckpointChecksum& checksum, const v1::Evaluation& e) {
   const std::string bytes = serialised(e);
+  const std::size_t from = out.size();
   out.push_back(kCacheTag);
   append_varint(out, bytes.size());
   out += bytes;
+  checksum.update(std::string_view(out).substr(from));
 }
 
 }  // namespace
@@ -41,7 +44,7 @@ const v1::Evaluation* EvaluationCache::find(const std::string& genome) const {
 void EvaluationCache::insert(const v1::Evaluation& e) {
   const auto [it, inserted] = entries_.insert_or_assign(e.genome(), Entry{e, next_sequence_++});
   if (!inserted) stale_ = true;  // its old record is in the middle of records_
-  if (!stale_) append_record(records_, it->second.evaluation);
+  if (!stale_) append_record(records_, records_checksum_, it->second.evaluation);
 }
 
 std::vector<const EvaluationCache::Entry*> EvaluationCache::in_stored_order() const {
@@ -54,12 +57,22 @@ std::vector<const EvaluationCache::Entry*> EvaluationCache::in_stored_order() co
 }
 
 std::string_view EvaluationCache::checkpoint_records() const {
-  if (stale_) {
-    records_.clear();
-    for (const Entry* e : in_stored_order()) append_record(records_, e->evaluation);
-    stale_ = false;
-  }
+  refresh_records();
   return records_;
+}
+
+const CheckpointChecksum& EvaluationCache::records_checksum() const {
+  refresh_records();
+  return records_checksum_;
+}
+
+void EvaluationCache::refresh_records() const {
+  if (!stale_) return;
+  records_.clear();
+  records_checksum_.reset();
+  for (const Entry* e : in_stored_order())
+    append_record(records_, records_checksum_, e->evaluation);
+  stale_ = false;
 }
 
 v1::Checkpoint to_checkpoint(const RunConfig& config, const std::string& hash, const RunState& s) {
@@ -87,14 +100,14 @@ RunState from_checkpoint(const v1::Checkpoint& c) {
 }
 
 std::string CheckpointPayload::joined() const {
-  std::string all = head;
-  all += cache;
+  std::string all(cache);
+  all += head;
   all += tail;
   return all;
 }
 
-// Protobuf writes a message's fields in field-number order, so the message is its fields 1-5,
-// then the cache (6), then 7 and 8, each serialised on its own.
+// A message's fields may come in any order (protobuf's parsers merge what they read), so the
+// cache's records (field 6) lead, then fields 1-5 and 7-8, each group serialised on its own.
 CheckpointPayload checkpoint_payload(const RunConfig& config, const std::string& hash,
                                      const RunState& s) {
   v1::Checkpoint head;
@@ -106,7 +119,8 @@ CheckpointPayload checkpoint_payload(const RunConfig& config, const std::string&
   v1::Checkpoint tail;
   for (const auto& [_, e] : s.in_progress) *tail.add_in_progress() = e;
   for (const auto& f : s.failures) *tail.add_failures() = f;
-  return {serialised(head), s.cache.checkpoint_records(), serialised(tail)};
+  return {s.cache.checkpoint_records(), &s.cache.records_checksum(), serialised(head),
+          serialised(tail)};
 }
 
 }  // namespace longjump

@@ -6,10 +6,12 @@
 // the checkpoint quadratic in the run's length: with microsecond evaluations it took more than half
 // of the master's CPU (bench/RESULTS.md, "Dispatch"). So the cache keeps the bytes protobuf
 // writes for its entries as Checkpoint.cache records, each made once when the entry is stored
-// and appended to the others, and checkpoint_payload puts them between the other fields'
-// serialisation: the same bytes as serialising the whole message (tests/unit/test_run_state.cpp).
+// and appended to the others, with the checkpoint checksum of the records so far
+// (checkpoint_checksum.hpp). checkpoint_payload puts the records first and the other fields
+// after them: a message that parses as to_checkpoint's (tests/unit/test_run_state.cpp), whose
+// checksum goes on from the records' own rather than reading the whole cache again.
 //
-// Must never: do I/O, or give a payload that differs from to_checkpoint's serialisation.
+// Must never: do I/O, or give a payload that parses other than to_checkpoint's message.
 #pragma once
 
 #include <cstddef>
@@ -21,6 +23,7 @@
 
 #include "common/config.hpp"
 #include "longjump/v1/checkpoint.pb.h"
+#include "master/checkpoint_checksum.hpp"
 
 namespace longjump {
 
@@ -54,6 +57,8 @@ class EvaluationCache {
   /// Every entry's Checkpoint.cache record (tag, length, serialised evaluation), in the order
   /// stored: valid until the cache changes.
   std::string_view checkpoint_records() const;
+  /// The checkpoint checksum of checkpoint_records()' bytes: valid until the cache changes.
+  const CheckpointChecksum& records_checksum() const;
 
  private:
   struct Entry {
@@ -61,12 +66,14 @@ class EvaluationCache {
     std::uint64_t sequence = 0;  // when it was stored
   };
   std::vector<const Entry*> in_stored_order() const;
+  void refresh_records() const;  // makes records_ again after a removal or replacement
 
   std::map<std::string, Entry> entries_;
   std::uint64_t next_sequence_ = 0;
   // The records of the entries in stored order; after a removal or a replacement (rare: the
   // cache is trimmed only past sand's max_cached_evaluations) made again from the entries.
   mutable std::string records_;
+  mutable CheckpointChecksum records_checksum_;  // of records_
   mutable bool stale_ = false;
 };
 
@@ -81,14 +88,15 @@ struct RunState {
 
 v1::Checkpoint to_checkpoint(const RunConfig& config, const std::string& hash, const RunState& s);
 RunState from_checkpoint(const v1::Checkpoint& c);
-/// The serialised Checkpoint of to_checkpoint(config, hash, s), in three parts whose
-/// concatenation it is: fields 1-5, the cache's records (a view of the cache's own bytes, valid
-/// until it changes) and fields 7-8.
+/// A serialised Checkpoint that parses as to_checkpoint(config, hash, s), in three parts: the
+/// cache's records with their checksum (views of the cache's own, valid until it changes), then
+/// fields 1-5, then fields 7-8.
 struct CheckpointPayload {
-  std::string head;
   std::string_view cache;
+  const CheckpointChecksum* cache_checksum = nullptr;
+  std::string head;
   std::string tail;
-  std::string joined() const;
+  std::string joined() const;  // cache + head + tail: the file's payload
 };
 CheckpointPayload checkpoint_payload(const RunConfig& config, const std::string& hash,
                                      const RunState& s);

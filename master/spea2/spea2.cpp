@@ -13,7 +13,17 @@
 namespace longjump::spea2 {
 namespace {
 
-using Matrix = std::vector<std::vector<double>>;
+// n x n distances in one block (a row per point was n allocations each selection).
+class Matrix {
+ public:
+  explicit Matrix(std::size_t n) : n_(n), d_(n * n, 0.0) {}
+  double operator()(std::size_t i, std::size_t j) const { return d_[i * n_ + j]; }
+  double& operator()(std::size_t i, std::size_t j) { return d_[i * n_ + j]; }
+
+ private:
+  std::size_t n_;
+  std::vector<double> d_;
+};
 
 // Rejects what would make distances NaN: NaN breaks the strict weak ordering every sort and
 // comparison below relies on, and an infinite coordinate makes inf - inf in a difference.
@@ -53,13 +63,24 @@ double distance(const Objectives& a, const Objectives& b) {
 // tie-break by index depends on.
 Matrix distance_matrix(const std::vector<const Objectives*>& points) {
   const std::size_t n = points.size();
-  Matrix d(n, std::vector<double>(n, 0.0));
+  Matrix d(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      d[i][j] = d[j][i] = distance(*points[i], *points[j]);
+      d(i, j) = d(j, i) = distance(*points[i], *points[j]);
     }
   }
   return d;
+}
+
+// dominates() for vectors of the same length (check_points has accepted them): no check, no
+// throw, in the n^2 loop of assign_fitness.
+bool dominates_checked(const Objectives& a, const Objectives& b) {
+  bool better_somewhere = false;
+  for (std::size_t m = 0; m < a.size(); ++m) {
+    if (!(a[m] <= b[m])) return false;  // also rejects NaN on either side
+    if (a[m] < b[m]) better_somewhere = true;
+  }
+  return better_somewhere;
 }
 
 void check_rate(double rate, const char* name) {
@@ -77,12 +98,7 @@ bool dominates(const Objectives& a, const Objectives& b) {
                                 " objectives, b has " + std::to_string(b.size()) +
                                 "; they must have the same number");
   }
-  bool better_somewhere = false;
-  for (std::size_t m = 0; m < a.size(); ++m) {
-    if (!(a[m] <= b[m])) return false;  // also rejects NaN on either side
-    if (a[m] < b[m]) better_somewhere = true;
-  }
-  return better_somewhere;
+  return dominates_checked(a, b);
 }
 
 std::size_t default_density_k(std::size_t population, std::size_t archive_size) {
@@ -119,11 +135,11 @@ FitnessAssignment assign_fitness(const std::vector<Candidate>& candidates, std::
   out.density.assign(n, 0.0);
   out.fitness.assign(n, 0.0);
 
-  std::vector<std::vector<char>> dom(nv, std::vector<char>(nv, 0));
+  std::vector<char> dom(nv * nv, 0);  // dom[a * nv + b]: a dominates b
   for (std::size_t a = 0; a < nv; ++a) {
     for (std::size_t b = 0; b < nv; ++b) {
-      if (a != b && dominates(*points[a], *points[b])) {
-        dom[a][b] = 1;
+      if (a != b && dominates_checked(*points[a], *points[b])) {
+        dom[a * nv + b] = 1;
         ++out.strength[valid[a]];
       }
     }
@@ -131,7 +147,7 @@ FitnessAssignment assign_fitness(const std::vector<Candidate>& candidates, std::
   for (std::size_t b = 0; b < nv; ++b) {
     double raw = 0.0;
     for (std::size_t a = 0; a < nv; ++a) {
-      if (dom[a][b]) raw += static_cast<double>(out.strength[valid[a]]);
+      if (dom[a * nv + b]) raw += static_cast<double>(out.strength[valid[a]]);
     }
     out.raw[valid[b]] = raw;
   }
@@ -146,7 +162,7 @@ FitnessAssignment assign_fitness(const std::vector<Candidate>& candidates, std::
     if (kk > 0) {
       others.clear();
       for (std::size_t b = 0; b < nv; ++b) {
-        if (b != a) others.push_back(d[a][b]);
+        if (b != a) others.push_back(d(a, b));
       }
       const auto kth = others.begin() + static_cast<std::ptrdiff_t>(kk - 1);
       std::nth_element(others.begin(), kth, others.end());
@@ -193,7 +209,7 @@ std::vector<std::size_t> truncate(const std::vector<Objectives>& points, std::si
       if (j != i) row.push_back(static_cast<std::uint32_t>(j));
     }
     std::sort(row.begin(), row.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return d[i][a] < d[i][b] || (d[i][a] == d[i][b] && a < b);
+      return d(i, a) < d(i, b) || (d(i, a) == d(i, b) && a < b);
     });
   }
   std::vector<bool> dead(n, false);
@@ -212,8 +228,8 @@ std::vector<std::size_t> truncate(const std::vector<Objectives>& points, std::si
     std::size_t ta = head[a] = live_from(a, head[a]);
     std::size_t tb = head[b] = live_from(b, head[b]);
     while (ta < ra.size() && tb < rb.size()) {
-      const double da = d[a][ra[ta]];
-      const double db = d[b][rb[tb]];
+      const double da = d(a, ra[ta]);
+      const double db = d(b, rb[tb]);
       if (da < db) return true;
       if (db < da) return false;
       ta = live_from(a, ta + 1);

@@ -12,6 +12,7 @@
 #include "common/genome.hpp"
 #include "common/problem_info.hpp"
 #include "master/checkpoint_store.hpp"
+#include "master/run_state.hpp"
 #include "tests/unit/temp_dir.hpp"
 
 namespace longjump {
@@ -152,6 +153,47 @@ TEST(CheckpointStore, KeepsTheNewestAndLoadsIt) {
   for (const auto& entry : fs::directory_iterator(dir.path())) {
     EXPECT_EQ(entry.path().extension(), ".ckpt") << "left a temporary file: " << entry.path();
   }
+}
+
+// As the run writes them (run_driver.cpp): the cache's records first, with the checksum the cache
+// kept of them, then the other fields. Each file must pass decode_checkpoint's own checksum,
+// computed over the whole payload at once, and give the state back; after the cache is trimmed
+// (its records made again) too.
+TEST(CheckpointStore, ARunsCheckpointsWrittenFromItsCachesChecksumDecode) {
+  TempDir dir;
+  CheckpointStore store(dir.path(), 10);
+  const RunConfig config = zdt1();
+  const std::string hash = config_hash(config);
+  RunState s;
+  const auto write_and_check = [&](unsigned generation) {
+    s.completed = generation;
+    v1::HistoryRow row;
+    row.set_generation(generation);
+    s.history.push_back(row);
+    for (std::uint8_t bit = 0; bit < 2; ++bit) {
+      v1::Evaluation e;
+      Bits bits(problem_info(config).layout.total_bits(), bit);
+      bits[generation] = 1 - bit;  // a genome of its own each generation
+      e.set_genome(pack_bits(bits));
+      e.set_valid(true);
+      e.add_objectives(0.1 * generation);
+      e.add_objectives(1.0 / generation);
+      s.cache.insert(e);
+      if (bit == 0) s.archive = {e};
+    }
+    const CheckpointPayload payload = checkpoint_payload(config, hash, s);
+    const std::array<std::string_view, 3> parts = {payload.cache, payload.head, payload.tail};
+    store.write(generation, parts, *payload.cache_checksum);
+    std::ifstream in(store.files().front(), std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    v1::Checkpoint back;
+    ASSERT_NO_THROW(back = decode_checkpoint(bytes.str())) << "generation " << generation;
+    EXPECT_EQ(back.SerializeAsString(), to_checkpoint(config, hash, s).SerializeAsString());
+  };
+  for (unsigned g = 1; g <= 3; ++g) write_and_check(g);
+  s.cache.erase_last();
+  for (unsigned g = 4; g <= 5; ++g) write_and_check(g);
 }
 
 TEST(CheckpointStore, CorruptNewestFallsBackToThePreviousWithAWarning) {

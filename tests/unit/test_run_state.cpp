@@ -1,7 +1,10 @@
-// run_state.hpp: the checkpoint the run writes from its pre-serialised cache is, byte for byte, the
-// serialisation of the whole Checkpoint message (protobuf's own encoding, the reference), so a
-// run's checkpoints read back as before.
+// run_state.hpp: the checkpoint the run writes from its pre-serialised cache is, byte for byte,
+// protobuf's own serialisation (the reference) of the cache's field followed by that of the
+// others, so it parses as the whole Checkpoint message; and the checksum the cache keeps of its
+// records is libsodium's BLAKE2b-256 of them in one call.
+#include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
+#include <sodium.h>
 
 #include <string>
 
@@ -10,6 +13,36 @@
 
 namespace longjump {
 namespace {
+
+// The reference payload: the message's cache alone, serialised by protobuf, then the message
+// without its cache.
+std::string cache_first(const v1::Checkpoint& whole) {
+  v1::Checkpoint cache_only;
+  *cache_only.mutable_cache() = whole.cache();
+  v1::Checkpoint rest = whole;
+  rest.clear_cache();
+  return cache_only.SerializeAsString() + rest.SerializeAsString();
+}
+
+// BLAKE2b-256 in one call, as crypto_generichash computes it.
+CheckpointChecksum::Digest one_shot_digest(std::string_view bytes) {
+  CheckpointChecksum::Digest d{};
+  crypto_generichash(d.data(), d.size(), reinterpret_cast<const unsigned char*>(bytes.data()),
+                     bytes.size(), nullptr, 0);
+  return d;
+}
+
+// What the payload must be, and what its cache checksum must say.
+void expect_payload_of(const RunConfig& config, const std::string& hash, const RunState& s) {
+  const v1::Checkpoint whole = to_checkpoint(config, hash, s);
+  const CheckpointPayload payload = checkpoint_payload(config, hash, s);
+  EXPECT_EQ(payload.joined(), cache_first(whole));
+  v1::Checkpoint parsed;
+  ASSERT_TRUE(parsed.ParseFromString(payload.joined()));
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(parsed, whole));
+  ASSERT_NE(payload.cache_checksum, nullptr);
+  EXPECT_EQ(payload.cache_checksum->digest(), one_shot_digest(payload.cache));
+}
 
 v1::Evaluation evaluation(const std::string& genome, bool valid, double f1) {
   v1::Evaluation e;
@@ -54,7 +87,7 @@ RunState sample_state() {
   return s;
 }
 
-TEST(RunState, CheckpointPayloadIsTheWholeMessagesSerialisation) {
+TEST(RunState, CheckpointPayloadIsTheCacheThenTheRestAndParsesAsTheWholeMessage) {
   const RunConfig config = make_effective(load_preset("zdt1"));
   const std::string hash = config_hash(config);
   const RunState s = sample_state();
@@ -64,23 +97,20 @@ TEST(RunState, CheckpointPayloadIsTheWholeMessagesSerialisation) {
   EXPECT_EQ(whole.cache(0).genome(), "\x07");
   EXPECT_EQ(whole.cache(2).genome(), "\x01\x02");
   EXPECT_TRUE(whole.cache(2).valid());
-  EXPECT_EQ(checkpoint_payload(config, hash, s).joined(), whole.SerializeAsString());
-
-  RunState empty;
-  EXPECT_EQ(checkpoint_payload(config, hash, empty).joined(),
-            to_checkpoint(config, hash, empty).SerializeAsString());
+  expect_payload_of(config, hash, s);
+  expect_payload_of(config, hash, RunState{});
 }
 
-// Generation after generation the new records are appended to the old ones' bytes.
+// Generation after generation the new records are appended to the old ones' bytes, and the
+// checksum follows them.
 TEST(RunState, EachGenerationsRecordsFollowTheOnesBefore) {
   const RunConfig config = make_effective(load_preset("zdt1"));
   RunState s;
   for (int g = 0; g < 3; ++g) {
     for (int t = 0; t < 4; ++t)
       s.cache.insert(evaluation(std::string(1, static_cast<char>(40 - 4 * g - t)), true, 0.1 * t));
-    EXPECT_EQ(checkpoint_payload(config, "h", s).joined(),
-              to_checkpoint(config, "h", s).SerializeAsString())
-        << "generation " << g;
+    SCOPED_TRACE("generation " + std::to_string(g));
+    expect_payload_of(config, "h", s);
   }
   EXPECT_EQ(to_checkpoint(config, "h", s).cache(0).genome(), std::string(1, '\x28'));
 }
@@ -107,7 +137,9 @@ TEST(RunState, TrimmingTheCacheDropsItsRecords) {
   const v1::Checkpoint whole = to_checkpoint(config, "h", s);
   ASSERT_EQ(whole.cache_size(), 1);
   EXPECT_EQ(whole.cache(0).genome(), "\x01\x02");
-  EXPECT_EQ(checkpoint_payload(config, "h", s).joined(), whole.SerializeAsString());
+  expect_payload_of(config, "h", s);              // the records and their checksum made again
+  s.cache.insert(evaluation("\x11", true, 0.5));  // and grown from there
+  expect_payload_of(config, "h", s);
 }
 
 }  // namespace
