@@ -291,18 +291,25 @@ class Run {
       show_status(service, done, to_dispatch.size(), evaluated.size() - to_dispatch.size(),
                   elapsed());
     };
+    // Off a terminal: a plain line once stdout has been quiet for the interval.
+    const auto quiet_interval = std::chrono::duration_cast<Clock::duration>(
+        std::chrono::duration<double>(options_.quiet_progress_interval_s));
     hooks.tick = [&] {
       if (pool) pool->supervise();
       if (service) metrics_.publish(*service);
       if (status_ && Clock::now() >= next_status) status();  // the ETA and workers move on
+      if (!status_ && options_.quiet_progress_interval_s > 0 &&
+          Clock::now() - last_said_ >= quiet_interval) {
+        say(progress_text(service, done, to_dispatch.size(), evaluated.size() - to_dispatch.size(),
+                          elapsed()) +
+            "\n");
+      }
     };
-    if (status_) {
-      hooks.on_result = [&](std::size_t n) {
-        done = n;
-        status();
-      };
-      status();
-    }
+    hooks.on_result = [&](std::size_t n) {
+      done = n;
+      if (status_) status();
+    };
+    if (status_) status();
     const std::uint64_t backups_before = backups_so_far(service);
     const BatchOutcome outcome = evaluator.evaluate(to_dispatch, hooks);
     // Of this generation only: an interrupted one's are not counted (its row is not written).
@@ -557,11 +564,15 @@ class Run {
                     workers_of(service), row.failed(), row.hypervolume(), format_duration(eta)));
   }
 
-  // The generation under way, redrawn in place on a terminal: its evaluations so far, the
-  // workers, the failures and hypervolume so far, and the run's ETA counting this generation's
-  // share done.
+  // The generation under way, redrawn in place on a terminal (off one, a line when the run has
+  // been quiet for a while): its evaluations so far, the workers, the failures and hypervolume
+  // so far, and the run's ETA counting this generation's share done.
   void show_status(const MasterService* service, std::size_t done, std::size_t dispatched,
                    std::size_t ready, double elapsed_s) const {
+    status_->show(progress_text(service, done, dispatched, ready, elapsed_s));
+  }
+  std::string progress_text(const MasterService* service, std::size_t done, std::size_t dispatched,
+                            std::size_t ready, double elapsed_s) const {
     const std::size_t total = dispatched + ready;
     const double fraction =
         total > 0 ? static_cast<double>(done + ready) / static_cast<double>(total) : 1.0;
@@ -573,14 +584,15 @@ class Run {
     const auto failed = state_.history.empty() ? 0 : state_.history.back().failed();
     const double hypervolume = state_.history.empty() ? 0.0 : state_.history.back().hypervolume();
     // The most wanted first: a narrow terminal cuts the end.
-    status_->show(fmt::format(
+    return fmt::format(
         "generation {}/{}  {}/{} evaluated  ETA {}  workers {}  failed {}  hypervolume {:.6f}",
         state_.completed + 1, config_.generations(), done + ready, total, format_duration(eta),
-        workers_of(service), failed, hypervolume));
+        workers_of(service), failed, hypervolume);
   }
 
   // A line of the run's output on stdout, above the status line if there is one.
   void say(const std::string& text) const {
+    last_said_ = Clock::now();
     if (status_) {
       status_->print(text);
       return;
@@ -596,7 +608,8 @@ class Run {
   CheckpointStore store_;
   RunState state_;
   FailureTally tally_;
-  std::shared_ptr<StatusLine> status_;  // on a terminal only
+  std::shared_ptr<StatusLine> status_;                  // on a terminal only
+  mutable Clock::time_point last_said_ = Clock::now();  // the last line on stdout
   // Declared in this order so that the server, which reads the board, stops first.
   MetricsBoard metrics_board_;
   MetricsPublisher metrics_;

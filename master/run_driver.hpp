@@ -49,6 +49,10 @@ struct RunOptions {
   // no worker; the archive is the one workers would give. For tests and tools that link the run
   // driver (it is not a flag of longjump-master); refused with metrics_address.
   bool in_process = false;
+  // Off a terminal (where there is no status line), a line on the generation under way once
+  // nothing has been printed for this long: a generation of landings on one machine takes
+  // minutes, which a log read by a cluster user would otherwise pass in silence. 0: never.
+  double quiet_progress_interval_s = 60.0;
 };
 
 class RunError : public std::runtime_error {

@@ -3,7 +3,13 @@
 // columns) and failures of the same run served to local workers over the wire. Evaluation is a
 // pure function of (config, genome), and the run driver places results by batch index, so
 // nothing but how the genomes travel may differ.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <regex>
+#include <sstream>
 
 #include "common/config.hpp"
 #include "master/run_driver.hpp"
@@ -54,6 +60,61 @@ TEST_F(SerialRun, TheLongJumpsFlightInProcessHasTheArchiveOfTwoWorkers) {
   ASSERT_TRUE(master->status().ok()) << master->describe();
   const fs::path serial = rerun_in_process(distributed, "in_process");
   expect_same_results(distributed, serial);
+}
+
+// Off a terminal a slow generation is not silent: once stdout has been quiet for
+// quiet_progress_interval_s, a line says how far the generation under way has got. zdt1 with
+// 40 ms evaluations, 6 a generation, and the interval 0.05 s: lines "generation g/2  k/6
+// evaluated" before each generation's own line, with k counting up; none with the interval 0.
+TEST_F(SerialRun, AQuietRunSaysHowFarItsGenerationHasGotOffATerminal) {
+  RunConfig layered = load_preset("zdt1");
+  layered.set_population(6);
+  layered.set_generations(2);
+  layered.set_benchmark_delay_ms(40);
+  const RunConfig effective = make_effective(layered);
+  const auto run_capturing_stdout = [&](const std::string& name, double interval_s) {
+    RunOptions options;
+    options.out_dir = dir() / name;
+    options.in_process = true;
+    options.report_every = 0;
+    options.quiet_progress_interval_s = interval_s;
+    const fs::path captured = dir() / (name + ".stdout");
+    std::fflush(stdout);
+    const int saved = ::dup(1);
+    const int file = ::open(captured.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(file, 1);
+    ::close(file);
+    const int status = run_optimisation(effective, options);
+    std::fflush(stdout);
+    ::dup2(saved, 1);
+    ::close(saved);
+    EXPECT_EQ(status, 0);
+    return read_file(captured);
+  };
+  const std::string quiet = run_capturing_stdout("interval", 0.05);
+  const std::regex progress(R"(generation (\d)/2  (\d)/6 evaluated  ETA \S+  workers 0  failed 0)");
+  std::istringstream lines(quiet);
+  std::string line;
+  int progress_lines = 0, last_generation = 0, last_done = -1, generation_lines = 0;
+  for (std::smatch m; std::getline(lines, line);) {
+    if (std::regex_search(line, m, progress)) {
+      const int generation = std::stoi(m[1]), done = std::stoi(m[2]);
+      EXPECT_EQ(generation, generation_lines + 1) << line;  // the generation under way
+      if (generation == last_generation) {
+        EXPECT_GE(done, last_done) << line;
+      }
+      last_generation = generation;
+      last_done = done;
+      ++progress_lines;
+    } else if (line.starts_with("generation ")) {
+      ++generation_lines;
+    }
+  }
+  EXPECT_EQ(generation_lines, 2) << quiet;
+  // 0.24 s a generation, a line after each quiet 0.05 s: several; the bound leaves room for a
+  // slow machine.
+  EXPECT_GE(progress_lines, 2) << quiet;
+  EXPECT_EQ(run_capturing_stdout("never", 0).find("evaluated"), std::string::npos);
 }
 
 }  // namespace
