@@ -2,6 +2,7 @@
 """The numbers of docs/results/README.md's comparison with the paper, from a run's report.
 
     docs/results/summarise.py RUN_DIR
+    docs/results/summarise.py --archive RUN_DIR [WORKER]
 
 RUN_DIR is a run directory after `longjump-master report RUN_DIR` (it holds solutions/<name>/
 with the selected solutions simulated again: objectives.json, motion.sto, activations.sto,
@@ -11,13 +12,22 @@ which body part meets the sand first (each segment's capsule from the run's conf
 placed by motion.sto), the lower-limb activations before contact, in the first 0.2 s after it
 and from then to the end of the controls (1.2 s), and the peaks of the 30 ms mean axial force at
 hip, knee and ankle.
+With --archive it simulates every row of RUN_DIR/archive.csv again (WORKER, default
+build/bin/longjump-worker, `simulate --config RUN_DIR/config.textproto --genome ...`) and prints,
+row by row, the objectives, the first contact and which body part meets the sand first, then how
+many rows land on each part: the whole front's landings, not only the selected ones. (A landing
+in the DEM pit takes seconds and each `simulate` settles its bed first: minutes for an archive.)
 Standard library only: the .sto files are OpenSim storage (a header, `endheader`, then a table).
 """
+import collections
+import csv
 import json
 import math
 import pathlib
 import re
+import subprocess
 import sys
+import tempfile
 
 CONTROLS_END_S = 1.2   # the paper's control span (docs/genome.md)
 EARLY_S = 0.2          # "the first 0.2 s after contact"
@@ -91,6 +101,15 @@ def peaks(series, times, after_s, fraction=0.6):
     return found
 
 
+def first_in_the_sand(motion, segments, contact_s):
+    """At the first sample at or after the first contact: the segment whose capsule reaches
+    lowest, and every segment's lowest point (x, y)."""
+    t = motion["time"]
+    row = next(i for i in range(len(t)) if t[i] >= contact_s - 1e-9)
+    low = {seg["name"]: lowest_point(seg, motion, row) for seg in segments}
+    return min(low, key=lambda name: low[name][1]), low, row
+
+
 def summarise(solution, segments):
     objectives = json.loads((solution / "objectives.json").read_text())
     motion = read_sto(solution / "motion.sto")
@@ -107,9 +126,7 @@ def summarise(solution, segments):
           f"horizontal (90 upright), knee {motion['knee_joint_angle'][at_contact]:.0f} deg, hip "
           f"{motion['hip_joint_angle'][at_contact]:.0f} deg")
     # The first sample at or after the first contact: which capsule reaches lowest, and where.
-    row = next(i for i in range(len(t)) if t[i] >= contact - 1e-9)
-    low = {seg["name"]: lowest_point(seg, motion, row) for seg in segments}
-    first = min(low, key=lambda name: low[name][1])
+    first, low, row = first_in_the_sand(motion, segments, contact)
     print(f"  first in the sand at {t[row]:.3f} s: {first} (lowest point at x = "
           f"{low[first][0]:.2f} m, {low[first][1]:.3f} m); foot {low['foot'][0]:.2f} m, "
           f"{low['foot'][1]:.3f} m; toe {low['toe'][0]:.2f} m, {low['toe'][1]:.3f} m")
@@ -133,7 +150,43 @@ def summarise(solution, segments):
               ", ".join(f"{v / 1000:.2f} kN at {time:.3f} s" for time, v in found))
 
 
+def summarise_archive(run, worker):
+    """Every archive row simulated again: its landing's first contact and first body part."""
+    segments = read_segments(run / "config.textproto")
+    parts = collections.Counter()
+    with open(run / "archive.csv") as f, tempfile.TemporaryDirectory() as tmp:
+        rows = list(csv.DictReader(f))
+        objective_names = [n for n in rows[0] if n not in ("rank", "fitness", "genome")]
+        for row in rows:
+            genome = pathlib.Path(tmp) / "genome.hex"
+            genome.write_text(row["genome"] + "\n")
+            out = pathlib.Path(tmp) / f"rank-{row['rank']}"
+            subprocess.run([str(worker), "simulate", "--config", str(run / "config.textproto"),
+                            "--genome", str(genome), "--out", str(out)], check=True,
+                           stdout=subprocess.DEVNULL)
+            objectives = json.loads((out / "objectives.json").read_text())
+            motion = read_sto(out / "motion.sto")
+            contact = objectives["first_contact"]["time_s"]
+            first, low, at = first_in_the_sand(motion, segments, contact)
+            parts[first] += 1
+            print(f"rank {row['rank']:>3}: " +
+                  "  ".join(f"{n} {float(row[n]):.4g}" for n in objective_names) +
+                  f"  first contact {contact:.3f} s at {objectives['first_contact']['x_m']:.3f} m:"
+                  f" {first}; knee {motion['knee_joint_angle'][at]:.0f} deg")
+            for n in objective_names:  # the archive's row must be what the simulation gives
+                if objectives["objectives"][n] != float(row[n]):
+                    sys.exit(f"summarise: rank {row['rank']}'s {n} re-simulates to "
+                             f"{objectives['objectives'][n]!r}, the archive says {row[n]}")
+    print("first in the sand: " + ", ".join(f"{n} {c}" for n, c in parts.most_common()))
+
+
 def main():
+    if len(sys.argv) >= 3 and sys.argv[1] == "--archive":
+        run = pathlib.Path(sys.argv[2])
+        here = pathlib.Path(__file__).resolve().parents[2]
+        worker = sys.argv[3] if len(sys.argv) > 3 else here / "build/bin/longjump-worker"
+        summarise_archive(run, worker)
+        return
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     run = pathlib.Path(sys.argv[1])
