@@ -3,7 +3,8 @@
 // `keep` kept (docs/design.md §8).
 //
 // File format: "LJCKPT1\n" (8 bytes), payload length (8 bytes, little-endian), BLAKE2b-256 of the
-// payload (32 bytes), payload (a serialised longjump.v1.Checkpoint).
+// payload (32 bytes), payload (a serialised longjump.v1.Checkpoint; a run writes its cache field
+// before the others, which protobuf's parsers take in any order: run_state.hpp).
 //
 // Loading takes the newest file that decodes; a corrupt newer one is reported as a warning and
 // skipped. decode_checkpoint takes bytes and throws CheckpointError with the reason, for a file
