@@ -365,8 +365,7 @@ class Run {
   void save_checkpoint() {
     try {
       const CheckpointPayload payload = checkpoint_payload(config_, hash_, state_);
-      const std::array<std::string_view, 3> parts = {payload.cache, payload.head, payload.tail};
-      store_.write(state_.completed, parts, *payload.cache_checksum);
+      store_.write(state_.completed, payload.parts(), *payload.cache_checksum);
     } catch (const std::exception& e) {
       const auto kept = store_.files();
       throw RunError(fmt::format(

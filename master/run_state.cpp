@@ -100,9 +100,8 @@ RunState from_checkpoint(const v1::Checkpoint& c) {
 }
 
 std::string CheckpointPayload::joined() const {
-  std::string all(cache);
-  all += head;
-  all += tail;
+  std::string all;
+  for (const std::string_view part : parts()) all += part;
   return all;
 }
 

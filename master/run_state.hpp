@@ -14,6 +14,7 @@
 // Must never: do I/O, or give a payload that parses other than to_checkpoint's message.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -96,7 +97,9 @@ struct CheckpointPayload {
   const CheckpointChecksum* cache_checksum = nullptr;
   std::string head;
   std::string tail;
-  std::string joined() const;  // cache + head + tail: the file's payload
+  /// The parts in the file's order: cache, head, tail.
+  std::array<std::string_view, 3> parts() const { return {cache, head, tail}; }
+  std::string joined() const;  // the parts joined: the file's payload
 };
 CheckpointPayload checkpoint_payload(const RunConfig& config, const std::string& hash,
                                      const RunState& s);

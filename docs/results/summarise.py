@@ -167,7 +167,7 @@ def summarise_archive(run, worker):
             objectives = json.loads((out / "objectives.json").read_text())
             motion = read_sto(out / "motion.sto")
             contact = objectives["first_contact"]["time_s"]
-            first, low, at = first_in_the_sand(motion, segments, contact)
+            first, _, at = first_in_the_sand(motion, segments, contact)
             parts[first] += 1
             print(f"rank {row['rank']:>3}: " +
                   "  ".join(f"{n} {float(row[n]):.4g}" for n in objective_names) +

@@ -74,7 +74,7 @@ Matrix distance_matrix(const std::vector<const Objectives*>& points) {
 
 // dominates() for vectors of the same length (check_points has accepted them): no check, no
 // throw, in the n^2 loop of assign_fitness.
-bool dominates_checked(const Objectives& a, const Objectives& b) {
+bool dominates_same_length(const Objectives& a, const Objectives& b) {
   bool better_somewhere = false;
   for (std::size_t m = 0; m < a.size(); ++m) {
     if (!(a[m] <= b[m])) return false;  // also rejects NaN on either side
@@ -98,7 +98,7 @@ bool dominates(const Objectives& a, const Objectives& b) {
                                 " objectives, b has " + std::to_string(b.size()) +
                                 "; they must have the same number");
   }
-  return dominates_checked(a, b);
+  return dominates_same_length(a, b);
 }
 
 std::size_t default_density_k(std::size_t population, std::size_t archive_size) {
@@ -138,7 +138,7 @@ FitnessAssignment assign_fitness(const std::vector<Candidate>& candidates, std::
   std::vector<char> dom(nv * nv, 0);  // dom[a * nv + b]: a dominates b
   for (std::size_t a = 0; a < nv; ++a) {
     for (std::size_t b = 0; b < nv; ++b) {
-      if (a != b && dominates_checked(*points[a], *points[b])) {
+      if (a != b && dominates_same_length(*points[a], *points[b])) {
         dom[a * nv + b] = 1;
         ++out.strength[valid[a]];
       }

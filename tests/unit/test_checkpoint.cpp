@@ -155,6 +155,13 @@ TEST(CheckpointStore, KeepsTheNewestAndLoadsIt) {
   }
 }
 
+std::string file_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
+
 // As the run writes them (run_driver.cpp): the cache's records first, with the checksum the cache
 // kept of them, then the other fields. Each file must pass decode_checkpoint's own checksum,
 // computed over the whole payload at once, and give the state back; after the cache is trimmed
@@ -182,13 +189,10 @@ TEST(CheckpointStore, ARunsCheckpointsWrittenFromItsCachesChecksumDecode) {
       if (bit == 0) s.archive = {e};
     }
     const CheckpointPayload payload = checkpoint_payload(config, hash, s);
-    const std::array<std::string_view, 3> parts = {payload.cache, payload.head, payload.tail};
-    store.write(generation, parts, *payload.cache_checksum);
-    std::ifstream in(store.files().front(), std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
+    store.write(generation, payload.parts(), *payload.cache_checksum);
     v1::Checkpoint back;
-    ASSERT_NO_THROW(back = decode_checkpoint(bytes.str())) << "generation " << generation;
+    ASSERT_NO_THROW(back = decode_checkpoint(file_bytes(store.files().front())))
+        << "generation " << generation;
     EXPECT_EQ(back.SerializeAsString(), to_checkpoint(config, hash, s).SerializeAsString());
   };
   for (unsigned g = 1; g <= 3; ++g) write_and_check(g);
@@ -219,13 +223,6 @@ TEST(CheckpointStore, AllCorruptIsAnErrorNotAFreshStart) {
   store.write(sample(1));
   std::ofstream(dir.path() / "gen-000001.ckpt", std::ios::trunc) << "garbage";
   EXPECT_THROW(store.load_newest(), CheckpointError);
-}
-
-std::string file_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream content;
-  content << in.rdbuf();
-  return content.str();
 }
 
 TEST(Checkpoint, AnotherFormatVersionIsNamedAsSuch) {
