@@ -19,6 +19,7 @@ void BM_DemStepSettledBed(benchmark::State& bench) {
   bench.SetItemsProcessed(bench.iterations() * static_cast<long>(bed.particles.size()));
   bench.counters["particles"] = static_cast<double>(bed.particles.size());
   bench.counters["contacts"] = static_cast<double>(world.active_contacts());
+  bench.counters["candidates"] = static_cast<double>(world.contacts().size());
 }
 BENCHMARK(BM_DemStepSettledBed);
 

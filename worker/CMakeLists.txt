@@ -5,6 +5,9 @@ add_library(longjump_sim STATIC
   sim/activation_spline.cpp
   sim/benchmark_problems.cpp
   sim/dem/dem_world.cpp
+  sim/dem/pair_forces.cpp
+  sim/dem/pair_forces_avx2.cpp
+  sim/dem/pair_forces_portable.cpp
   sim/dem/settled_bed.cpp
   sim/body_model.cpp
   sim/body_state.cpp
@@ -20,6 +23,18 @@ add_library(longjump_sim STATIC
 target_include_directories(longjump_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(longjump_sim PUBLIC longjump_common Eigen3::Eigen)
 longjump_target_warnings(longjump_sim)
+# The disk-pair kernels (sim/dem/pair_forces.cpp). Their 32-byte lane vectors pass by value
+# between internal, inlined functions, so GCC's note that such a call has another ABI with AVX
+# than without (-Wpsabi) concerns no call that exists. The AVX2 one is chosen at run time where
+# the processor has it. A kernel must round as the scalar law does: not -mfma, nor AVX-512, in
+# which GCC 12 fused a multiply and an add (vfmsubadd) despite -ffp-contract=off, and the forces
+# differed in their last bits (Dem.EveryDiskPairKernelGivesTheSameBits fails on such a build).
+set_source_files_properties(sim/dem/pair_forces_portable.cpp sim/dem/pair_forces_avx2.cpp
+  PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|i.86")
+  set_source_files_properties(sim/dem/pair_forces_avx2.cpp
+    PROPERTIES COMPILE_OPTIONS "-Wno-psabi;-mavx2;-mno-fma")
+endif()
 
 # The problems behind one Evaluator interface, and validate_problem: what both binaries need of a
 # problem beyond common/problem_info (its genome and objectives). The master validates every config

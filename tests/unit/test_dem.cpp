@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include "worker/sim/dem/dem_world.hpp"
+#include "worker/sim/dem/settled_bed.hpp"
 
 namespace longjump::sim::dem {
 namespace {
@@ -515,6 +518,96 @@ TEST(Dem, AppendedDisksLeaveTheOthersAloneAndMoveThemselves) {
   }
   for (auto* v : {&piled.x, &piled.y, &piled.vx, &piled.omega}) v->resize(60);
   expect_same_pile(piled, pile_alone(false));
+}
+
+// The disk-pair kernels (pair_forces.hpp) differ in how many contacts they take at a time and in
+// their instruction set, and must not differ in a bit: the law's selects, the lanes' gathers and
+// the order of each disk's sums are all in play. The pile above, struck by three disks falling
+// from 5 cm (its contacts load, slide, roll and part), with the latching spring and without,
+// and with disks taken out midway (a re-evaluation that reads the springs without moving them).
+struct KernelRun {
+  Particles particles;
+  std::vector<Contact> contacts;
+  std::size_t most_candidates_apart = 0;
+};
+
+KernelRun run_with(DiskPairKernel kernel, bool latching) {
+  Particles disks = pile();
+  for (int k = 0; k < 3; ++k) disks.add(0.025 + 0.03 * k, 0.125, kRadius, kMass);
+  ContactParams p = pile_params();
+  if (!latching) p.unloading_stiffness_ratio = 1.0;
+  DemWorld world(p, 9.81, kBox, disks);
+  world.set_disk_pair_kernel(kernel);
+  KernelRun run;
+  for (int step = 0; step < 2 * kPileSteps; ++step) {
+    if (step == kPileSteps) world.remove(std::vector<std::uint32_t>{3, 30});
+    world.step(kPileDt);
+    run.most_candidates_apart =
+        std::max(run.most_candidates_apart, world.contacts().size() - world.active_contacts());
+  }
+  run.particles = world.particles();
+  run.contacts = world.contacts();
+  return run;
+}
+
+void expect_same_bits(const KernelRun& a, const KernelRun& b) {
+  expect_same_pile(a.particles, b.particles);
+  EXPECT_EQ(a.particles.vy, b.particles.vy);
+  EXPECT_EQ(a.particles.fx, b.particles.fx);
+  EXPECT_EQ(a.particles.torque, b.particles.torque);
+  ASSERT_EQ(a.contacts.size(), b.contacts.size());
+  std::size_t springs_apart = 0;
+  for (std::size_t k = 0; k < a.contacts.size(); ++k) {
+    springs_apart += a.contacts[k].tangential_spring_m != b.contacts[k].tangential_spring_m ||
+                     a.contacts[k].rolling_rad != b.contacts[k].rolling_rad;
+  }
+  EXPECT_EQ(springs_apart, 0u) << "contacts whose springs differ";
+}
+
+// A bed of about 900 disks, settled, whose side wall is then taken away: the sand slumps, and
+// every lane of every block meets pairs that load, slide, roll and part. (The pile alone missed
+// a kernel built for AVX-512, where GCC 12 fused a multiply with an add despite
+// -ffp-contract=off and this bed's forces differed in their last bit from the third step.)
+KernelRun slump_with(DiskPairKernel kernel, bool latching) {
+  BedSpec spec;
+  spec.length_m = 0.25;
+  spec.depth_m = 0.12;
+  spec.contact.k_n_N_per_m = 1e4;
+  spec.contact.unloading_stiffness_ratio = latching ? 2.0 : 1.0;
+  static const SettledBed latched = settle_bed(spec);
+  spec.contact.unloading_stiffness_ratio = 1.0;
+  static const SettledBed elastic = settle_bed(spec);
+  spec.contact.unloading_stiffness_ratio = latching ? 2.0 : 1.0;
+  const SettledBed& bed = latching ? latched : elastic;
+  DemWorld world(spec.contact, 9.81, {{0, -bed.depth_m, 0, 1}, {0, 0, 1, 0}}, bed.particles);
+  world.set_disk_pair_kernel(kernel);
+  KernelRun run;
+  for (int step = 0; step < 400; ++step) {
+    world.step(bed_time_step_s(spec));
+    run.most_candidates_apart =
+        std::max(run.most_candidates_apart, world.contacts().size() - world.active_contacts());
+  }
+  run.particles = world.particles();
+  run.contacts = world.contacts();
+  return run;
+}
+
+TEST(Dem, EveryDiskPairKernelGivesTheSameBits) {
+  for (const auto& [scene, name] :
+       {std::pair{&run_with, "the struck pile"}, std::pair{&slump_with, "the slumping bed"}}) {
+    for (const bool latching : {true, false}) {
+      SCOPED_TRACE(std::string(name) + (latching ? ", latching spring" : ", elastic spring"));
+      const KernelRun one = scene(DiskPairKernel::one_at_a_time, latching);
+      EXPECT_GT(one.most_candidates_apart, 0u);  // some pairs parted
+      expect_same_bits(one, scene(DiskPairKernel::portable, latching));
+      expect_same_bits(one, scene(DiskPairKernel::best, latching));
+      if (avx2_available()) {
+        expect_same_bits(one, scene(DiskPairKernel::avx2, latching));
+      } else {
+        std::printf("this processor has no AVX2: its kernel was not compared\n");
+      }
+    }
+  }
 }
 
 TEST(Dem, BadParametersNameTheField) {

@@ -64,6 +64,21 @@ struct ContactParams {
   }
 };
 
+/// The law's constants, derived from ContactParams once per world (a log, square roots and
+/// divisions per contact would cost a large part of the force loop).
+struct LawConstants {
+  double k_n = 0;               // k_n_N_per_m
+  double k_t_over_k_n = 0;      // the tangential spring's ratio
+  double friction = 0;          // mu
+  double rolling_friction = 0;  // mu_r
+  double unloading_ratio = 1;   // unloading_stiffness_ratio
+  double zeta = 0;              // damping_ratio()
+  double sqrt_kt_ratio = 0;     // sqrt(k_t / k_n): the tangential dashpot from the normal one
+  double plastic_fraction = 0;  // 1 - 1 / unloading_ratio: the latch's plastic overlap
+  bool latching = false;        // unloading_ratio != 1
+};
+LawConstants law_constants(const ContactParams& p);
+
 /// Throws std::invalid_argument naming the field, its value and the allowed range.
 void validate_contact_params(const ContactParams& p);
 

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "worker/sim/dem/contact_law_lanes.hpp"
+
 namespace longjump::sim::dem {
 namespace {
 
@@ -17,109 +19,48 @@ void check(bool ok, const std::string& field, double value, const std::string& a
   }
 }
 
-// The rolling spring's dashpot, as a fraction of critical for the pair's rolling inertia: enough
-// to stop a held disk ringing (Ai et al. 2011 use 0.3).
-constexpr double kRollingDampingRatio = 0.3;
-
 // The rolling radius r* = r_i r_j / (r_i + r_j) of a pair; against a wall (r_j = 0), r_i.
 inline double rolling_radius(double r_i, double r_j) {
   return r_j == 0 ? r_i : r_i * r_j / (r_i + r_j);
 }
 
-// One side of a contact: radius and spin. A wall's radius is 0 (it neither spins nor rolls).
-struct Body {
-  double radius = 0, omega = 0;
-};
-
-// Rolling resistance on a pair (Ai, Chen, Rotter & Ooi 2011, Powder Technol. 206, 269: the
-// elastic-plastic spring-dashpot, their "type C"): a spring on the pair's relative rotation
-// theta (the integral of omega_i - omega_j while in contact), k_r = k_t r*^2 with the rolling
-// radius r* = r_i r_j / (r_i + r_j) (r_i against a wall), holding at most mu_r r* f_n, with a
-// dashpot in its elastic range. The relative rotation makes it objective: a pair turning
-// rigidly together feels nothing. The dashpot is kRollingDampingRatio of critical for the
-// pair's rolling inertia, taken as 2 m* r*^2 (exact for two equal disks): then
-// sqrt(I k_r) = r*^2 sqrt(2 m* k_t), which `sqrt_m_k_t` (sqrt(m* k_t)) gives without another
-// square root. Returns the torque on i (j feels its opposite).
-inline double rolling_torque(const ContactParams& p, double f_n, double r, const Body& i,
-                             const Body& j, double sqrt_m_k_t, double dt, double& theta) {
-  const double spin = i.omega - j.omega;
-  theta += spin * dt;
-  const double k_r = p.k_t_over_k_n * p.k_n_N_per_m * r * r;
-  const double cap = p.rolling_friction * r * std::max(f_n, 0.0);
-  const double elastic = -k_r * theta;
-  if (std::abs(elastic) > cap) {
-    theta = std::copysign(cap, theta) / k_r;  // it yields: it holds the cap
-    return std::copysign(cap, elastic);
+// The integration's loops, on arrays that cannot alias (each is its own vector), so that the
+// compiler puts several disks in a register: the same operations on each, the same bits.
+// Kick and drift, then a second half kick with the old forces: the dashpots and springs see a
+// prediction of the end-of-step velocity rather than the half-step one, which would lag the
+// damping by half a step and bias the restitution.
+void kick_drift_kick(std::size_t n, double dt, double* __restrict x, double* __restrict y,
+                     double* __restrict vx, double* __restrict vy, double* __restrict omega,
+                     const double* __restrict fx, const double* __restrict fy,
+                     const double* __restrict torque, const double* __restrict inv_mass,
+                     const double* __restrict inv_inertia) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double half = 0.5 * dt * inv_mass[i];
+    const double half_rot = 0.5 * dt * inv_inertia[i];
+    vx[i] += half * fx[i];
+    vy[i] += half * fy[i];
+    omega[i] += half_rot * torque[i];
+    x[i] += dt * vx[i];
+    y[i] += dt * vy[i];
+    vx[i] += half * fx[i];
+    vy[i] += half * fy[i];
+    omega[i] += half_rot * torque[i];
   }
-  constexpr double kSqrt2 = 1.4142135623730951;
-  return elastic - 2.0 * kRollingDampingRatio * kSqrt2 * r * r * sqrt_m_k_t * spin;
 }
 
-// The latching spring's force at `overlap` below its largest overlap `peak` (contact_law.hpp:
-// Walton & Braun 1986). `plastic_fraction` is 1 - 1 / p.unloading_stiffness_ratio, computed once
-// per world (a division per contact otherwise).
-inline double latching_spring_N(const ContactParams& p, double plastic_fraction, double overlap,
-                                double peak) {
-  const double plastic = peak * plastic_fraction;
-  const double unloading = p.unloading_stiffness_ratio * p.k_n_N_per_m * (overlap - plastic);
-  return std::max(0.0, std::min(p.k_n_N_per_m * overlap, unloading));
-}
-
-// The part of the law shared by disk-disk and disk-wall contacts. n points from particle i to
-// the other body; `rel_*` is the velocity of i's contact point relative to the other's.
-struct ContactForce {
-  double fx = 0, fy = 0;    // on i
-  double torque_i = 0;      // on i
-  double torque_other = 0;  // on the other body (a wall ignores it)
-  double normal_N = 0;
-};
-
-// `zeta` is p.damping_ratio() and `plastic_fraction` the latch's, computed once per world; `pair`
-// the contact's own constants, computed when it became a candidate: a log, square roots and
-// divisions per contact would cost a large part of the force loop, which is bound by them.
-inline ContactForce contact_force(const ContactParams& p, double zeta, double sqrt_kt_ratio,
-                                  double plastic_fraction, double nx, double ny, double overlap,
-                                  double rel_x, double rel_y, const Body& i, const Body& other,
-                                  const PairConstants& pair, double dt, Contact& c,
-                                  double* peak_overlap_m) {
-  ContactForce out;
-  const double tx = -ny, ty = nx;
-  const double u_n = rel_x * nx + rel_y * ny;  // approach speed
-  const double u_t = rel_x * tx + rel_y * ty;
-  // One square root serves both dashpots: c_t = c_n sqrt(k_t / k_n), the same damping ratio.
-  const double sqrt_m_k_n = pair.sqrt_m_k_n;
-  const double c_n = 2.0 * zeta * sqrt_m_k_n;
-  double spring = p.k_n_N_per_m * overlap;
-  if (peak_overlap_m != nullptr) {  // the latching spring, remembering its largest overlap
-    *peak_overlap_m = std::max(*peak_overlap_m, overlap);
-    spring = latching_spring_N(p, plastic_fraction, overlap, *peak_overlap_m);
+// Corrects the prediction with the new forces: v_end = v_half + dt/2 a_new.
+void correct_velocities(std::size_t n, double dt, double* __restrict vx, double* __restrict vy,
+                        double* __restrict omega, const double* __restrict fx,
+                        const double* __restrict fy, const double* __restrict torque,
+                        const double* __restrict old_fx, const double* __restrict old_fy,
+                        const double* __restrict old_torque, const double* __restrict inv_mass,
+                        const double* __restrict inv_inertia) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double half = 0.5 * dt * inv_mass[i];
+    vx[i] += half * (fx[i] - old_fx[i]);
+    vy[i] += half * (fy[i] - old_fy[i]);
+    omega[i] += 0.5 * dt * inv_inertia[i] * (torque[i] - old_torque[i]);
   }
-  double f_n = spring + c_n * u_n;
-  // Never a pull with the latch (contact_law.hpp): below the plastic overlap the spring is slack,
-  // and the dashpot alone would hold a separating pair back until it stopped, still overlapping.
-  if (peak_overlap_m != nullptr) f_n = std::max(0.0, f_n);
-  const double k_t = p.k_t_over_k_n * p.k_n_N_per_m;
-  double& xi = c.tangential_spring_m;
-  xi += u_t * dt;
-  double f_t = -k_t * xi - c_n * sqrt_kt_ratio * u_t;
-  const double cap = p.friction * std::max(f_n, 0.0);
-  if (std::abs(f_t) > cap) {
-    f_t = std::copysign(cap, f_t);
-    xi = -f_t / k_t;  // the spring slides: it holds exactly the Coulomb force
-  }
-  out.normal_N = f_n;
-  out.fx = -f_n * nx + f_t * tx;
-  out.fy = -f_n * ny + f_t * ty;
-  out.torque_i = i.radius * f_t;
-  out.torque_other = other.radius * f_t;
-  if (p.rolling_friction > 0) {
-    const double sqrt_m_k_t = sqrt_m_k_n * sqrt_kt_ratio;
-    const double m_r =
-        rolling_torque(p, f_n, pair.rolling_radius_m, i, other, sqrt_m_k_t, dt, c.rolling_rad);
-    out.torque_i += m_r;
-    out.torque_other -= m_r;
-  }
-  return out;
 }
 
 }  // namespace
@@ -144,6 +85,20 @@ bool wall_gap(const Wall& wall, double x, double y, double reach, double& distan
   dir_x = dx / d;
   dir_y = dy / d;
   return true;
+}
+
+LawConstants law_constants(const ContactParams& p) {
+  LawConstants law;
+  law.k_n = p.k_n_N_per_m;
+  law.k_t_over_k_n = p.k_t_over_k_n;
+  law.friction = p.friction;
+  law.rolling_friction = p.rolling_friction;
+  law.unloading_ratio = p.unloading_stiffness_ratio;
+  law.zeta = p.damping_ratio();
+  law.sqrt_kt_ratio = std::sqrt(p.k_t_over_k_n);
+  law.plastic_fraction = 1.0 - 1.0 / p.unloading_stiffness_ratio;
+  law.latching = p.unloading_stiffness_ratio != 1.0;
+  return law;
 }
 
 void validate_contact_params(const ContactParams& p) {
@@ -179,9 +134,7 @@ DemWorld::DemWorld(const ContactParams& params, double gravity_mps2, std::vector
                    Particles particles)
     : params_(params), gravity_(gravity_mps2), walls_(std::move(walls)), p_(std::move(particles)) {
   validate_contact_params(params_);
-  zeta_ = params_.damping_ratio();
-  sqrt_kt_ratio_ = std::sqrt(params_.k_t_over_k_n);
-  plastic_fraction_ = 1.0 - 1.0 / params_.unloading_stiffness_ratio;
+  law_ = law_constants(params_);
   inv_mass_.resize(p_.size());
   inv_inertia_.resize(p_.size());
   for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -307,10 +260,12 @@ void DemWorld::find_contacts() {
   const std::size_t n = p_.size();
   std::swap(previous_, contacts_);
   contacts_.clear();
-  const bool latching = params_.unloading_stiffness_ratio != 1.0;
+  const bool latching = law_.latching;
   std::swap(previous_peak_overlap_m_, peak_overlap_m_);
   peak_overlap_m_.clear();
   pair_.clear();
+  disk_pairs_.clear();
+  wall_pairs_.clear();
   if (n == 0) return;
   double min_x = std::numeric_limits<double>::infinity(), min_y = min_x;
   double max_x = -min_x, max_y = -min_x, max_r = 0;
@@ -359,6 +314,7 @@ void DemWorld::find_contacts() {
       c.tangential_spring_m = previous_[history].tangential_spring_m;
       c.rolling_rad = previous_[history].rolling_rad;
     }
+    (j < n ? disk_pairs_ : wall_pairs_).push_back(static_cast<std::uint32_t>(contacts_.size()));
     contacts_.push_back(c);
     if (latching) peak_overlap_m_.push_back(kept ? previous_peak_overlap_m_[history] : 0.0);
     pair_.push_back(pair_constants(i, j));
@@ -418,8 +374,10 @@ void DemWorld::remove(std::span<const std::uint32_t> indices) {
   }
   // The contacts that remain, renumbered: the order by (i, j) survives, since the renumbering is
   // monotonic and walls (j >= count) stay after every disk.
-  const bool latching = params_.unloading_stiffness_ratio != 1.0;
+  const bool latching = law_.latching;
   std::size_t out = 0;
+  disk_pairs_.clear();
+  wall_pairs_.clear();
   for (std::size_t k = 0; k < contacts_.size(); ++k) {
     Contact c = contacts_[k];
     const std::uint32_t i = new_index[c.i];
@@ -430,6 +388,7 @@ void DemWorld::remove(std::span<const std::uint32_t> indices) {
     contacts_[out] = c;
     if (latching) peak_overlap_m_[out] = peak_overlap_m_[k];
     pair_[out] = pair_[k];  // the particles' masses and radii go with them
+    (j < kept ? disk_pairs_ : wall_pairs_).push_back(static_cast<std::uint32_t>(out));
     ++out;
   }
   contacts_.resize(out);
@@ -493,78 +452,67 @@ void DemWorld::compute_forces(double dt, bool advance_history) {
   if (rebuild_ || moved_half_a_skin()) find_contacts();
   active_ = 0;
   const auto searched = profiling_ ? Clock::now() : Clock::time_point{};
-  const bool latching = params_.unloading_stiffness_ratio != 1.0;
+  const bool latching = law_.latching;
   // Re-evaluated without advancing (after a change of particles, walls or frozen set), the forces
   // are those of the springs as they stand: each contact's history is read into a scratch copy,
   // and the springs do not move.
-  Contact scratch;
-  double scratch_peak = 0;
   const double dt_history = advance_history ? dt : 0.0;
-  for (std::size_t k = 0; k < contacts_.size(); ++k) {
-    if (!advance_history) scratch = contacts_[k];
-    Contact& c = advance_history ? contacts_[k] : scratch;
-    double* peak = nullptr;
-    if (latching) {
-      scratch_peak = peak_overlap_m_[k];
-      peak = advance_history ? &peak_overlap_m_[k] : &scratch_peak;
-    }
+  DiskPairJob job;
+  job.x = p_.x.data();
+  job.y = p_.y.data();
+  job.vx = p_.vx.data();
+  job.vy = p_.vy.data();
+  job.omega = p_.omega.data();
+  job.radius = p_.radius.data();
+  job.fx = p_.fx.data();
+  job.fy = p_.fy.data();
+  job.torque = p_.torque.data();
+  job.contacts = contacts_.data();
+  job.pair = pair_.data();
+  job.peak_overlap_m = latching ? peak_overlap_m_.data() : nullptr;
+  job.disk_pairs = disk_pairs_.data();
+  job.disk_pair_count = disk_pairs_.size();
+  job.law = law_;
+  job.dt_s = dt_history;
+  job.advance_history = advance_history;
+  active_ = disk_pair_forces(disk_pair_kernel_, job);
+  // The walls after every disk pair: a disk's wall contacts follow all its pairs in the list's
+  // order (by (i, j), walls numbered after the disks), and no later pair involves it, so each
+  // disk's force is the same sum in the same order as in one pass over the list.
+  for (const std::uint32_t k : wall_pairs_) {
+    Contact& c = contacts_[k];
     const std::uint32_t i = c.i;
-    if (c.j < n) {
-      const std::uint32_t j = c.j;
-      const double dx = p_.x[j] - p_.x[i], dy = p_.y[j] - p_.y[i];
-      const double d2 = dx * dx + dy * dy;
-      const double sum = p_.radius[i] + p_.radius[j];
-      // Clearly apart without a square root; the margin keeps every pair the exact test below
-      // accepts (sum * sum may round down by an ulp).
-      if (d2 > sum * sum * (1 + 1e-12)) {
-        c = Contact{c.i, c.j};  // a candidate apart: its springs are gone
-        if (peak) *peak = 0;
-        continue;
-      }
-      const double d = std::sqrt(d2);
-      const double overlap = sum - d;
-      if (overlap <= 0 || d == 0) {
-        c = Contact{c.i, c.j};  // a candidate apart: its springs are gone
-        if (peak) *peak = 0;
-        continue;
-      }
-      const double nx = dx / d, ny = dy / d;
-      const double spin = p_.omega[i] * p_.radius[i] + p_.omega[j] * p_.radius[j];
-      const double rel_x = p_.vx[i] - p_.vx[j] - spin * ny;
-      const double rel_y = p_.vy[i] - p_.vy[j] + spin * nx;
-      const ContactForce f = contact_force(
-          params_, zeta_, sqrt_kt_ratio_, plastic_fraction_, nx, ny, overlap, rel_x, rel_y,
-          {p_.radius[i], p_.omega[i]}, {p_.radius[j], p_.omega[j]}, pair_[k], dt_history, c, peak);
-      p_.fx[i] += f.fx;
-      p_.fy[i] += f.fy;
-      p_.torque[i] += f.torque_i;
-      p_.fx[j] -= f.fx;
-      p_.fy[j] -= f.fy;
-      p_.torque[j] += f.torque_other;
-    } else {
-      double dist = 0, dir_x = 0, dir_y = 0;
-      const bool facing =
-          wall_gap(walls_[c.j - n], p_.x[i], p_.y[i], p_.radius[i], dist, dir_x, dir_y);
-      const double overlap = p_.radius[i] - dist;
-      if (!facing || overlap <= 0) {
+    double dist = 0, dir_x = 0, dir_y = 0;
+    const bool facing =
+        wall_gap(walls_[c.j - n], p_.x[i], p_.y[i], p_.radius[i], dist, dir_x, dir_y);
+    const double overlap = p_.radius[i] - dist;
+    if (!facing || overlap <= 0) {
+      if (advance_history) {  // a candidate apart: its springs are gone
         c = Contact{c.i, c.j};
-        if (peak) *peak = 0;
-        continue;
+        if (latching) peak_overlap_m_[k] = 0;
       }
-      const double nx = -dir_x, ny = -dir_y;
-      const double spin = p_.omega[i] * p_.radius[i];
-      const double rel_x = p_.vx[i] - spin * ny;
-      const double rel_y = p_.vy[i] + spin * nx;
-      const ContactForce f =
-          contact_force(params_, zeta_, sqrt_kt_ratio_, plastic_fraction_, nx, ny, overlap, rel_x,
-                        rel_y, {p_.radius[i], p_.omega[i]}, Body{}, pair_[k], dt_history, c, peak);
-      p_.fx[i] += f.fx;
-      p_.fy[i] += f.fy;
-      p_.torque[i] += f.torque_i;
+      continue;
     }
-    ++contact_evaluations_;
+    const double nx = -dir_x, ny = -dir_y;
+    const double spin = p_.omega[i] * p_.radius[i];
+    const double rel_x = p_.vx[i] - spin * ny;
+    const double rel_y = p_.vy[i] + spin * nx;
+    double xi = c.tangential_spring_m, theta = c.rolling_rad;
+    double peak = latching ? peak_overlap_m_[k] : 0.0;
+    const LawForce<double> f = contact_law<double, ScalarLanes>(
+        law_, nx, ny, overlap, rel_x, rel_y, p_.radius[i], p_.omega[i], 0.0, 0.0,
+        pair_[k].sqrt_m_k_n, pair_[k].rolling_radius_m, dt_history, xi, theta, peak);
+    if (advance_history) {
+      c.tangential_spring_m = xi;
+      c.rolling_rad = theta;
+      if (latching) peak_overlap_m_[k] = peak;
+    }
+    p_.fx[i] += f.fx;
+    p_.fy[i] += f.fy;
+    p_.torque[i] += f.torque_i;
     ++active_;
   }
+  contact_evaluations_ += active_;
   capsule_forces();
   if (profiling_) {
     const auto done = Clock::now();
@@ -585,29 +533,13 @@ void DemWorld::step(double dt) {
   old_fx_.assign(p_.fx.begin(), p_.fx.end());
   old_fy_.assign(p_.fy.begin(), p_.fy.end());
   old_torque_.assign(p_.torque.begin(), p_.torque.end());
-  // Kick and drift, then a second half kick with the old forces: the dashpots and springs see
-  // a prediction of the end-of-step velocity rather than the half-step one, which would lag the
-  // damping by half a step and bias the restitution.
-  for (std::size_t i = 0; i < n; ++i) {
-    const double half = 0.5 * dt * inv_mass_[i];
-    const double half_rot = 0.5 * dt * inv_inertia_[i];
-    p_.vx[i] += half * p_.fx[i];
-    p_.vy[i] += half * p_.fy[i];
-    p_.omega[i] += half_rot * p_.torque[i];
-    p_.x[i] += dt * p_.vx[i];
-    p_.y[i] += dt * p_.vy[i];
-    p_.vx[i] += half * p_.fx[i];
-    p_.vy[i] += half * p_.fy[i];
-    p_.omega[i] += half_rot * p_.torque[i];
-  }
+  kick_drift_kick(n, dt, p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), p_.omega.data(),
+                  p_.fx.data(), p_.fy.data(), p_.torque.data(), inv_mass_.data(),
+                  inv_inertia_.data());
   compute_forces(dt, true);
-  // Correct the prediction: v_end = v_half + dt/2 a_new.
-  for (std::size_t i = 0; i < n; ++i) {
-    const double half = 0.5 * dt * inv_mass_[i];
-    p_.vx[i] += half * (p_.fx[i] - old_fx_[i]);
-    p_.vy[i] += half * (p_.fy[i] - old_fy_[i]);
-    p_.omega[i] += 0.5 * dt * inv_inertia_[i] * (p_.torque[i] - old_torque_[i]);
-  }
+  correct_velocities(n, dt, p_.vx.data(), p_.vy.data(), p_.omega.data(), p_.fx.data(), p_.fy.data(),
+                     p_.torque.data(), old_fx_.data(), old_fy_.data(), old_torque_.data(),
+                     inv_mass_.data(), inv_inertia_.data());
   ++steps_;
   if (profiling_) {
     const double total = std::chrono::duration<double>(Clock::now() - started).count();
@@ -649,7 +581,7 @@ double DemWorld::elastic_energy_J() const {
     if (overlap > 0 && params_.unloading_stiffness_ratio == 1.0) {
       e += 0.5 * params_.k_n_N_per_m * overlap * overlap;
     } else if (overlap > 0) {  // what unloading returns: f^2 / (2 k_2) of the latching spring
-      const double f = latching_spring_N(params_, plastic_fraction_, overlap, peak_overlap_m_[k]);
+      const double f = latching_spring_N<double, ScalarLanes>(law_, overlap, peak_overlap_m_[k]);
       e += 0.5 * f * f / (params_.unloading_stiffness_ratio * params_.k_n_N_per_m);
     }
     e += 0.5 * k_t * c.tangential_spring_m * c.tangential_spring_m;

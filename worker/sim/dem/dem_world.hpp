@@ -20,6 +20,8 @@
 
 #include "worker/sim/dem/capsule_contact.hpp"
 #include "worker/sim/dem/contact_law.hpp"
+#include "worker/sim/dem/contact_state.hpp"
+#include "worker/sim/dem/pair_forces.hpp"
 
 namespace longjump::sim::dem {
 
@@ -57,21 +59,6 @@ struct Wall {
 /// centre.
 bool wall_gap(const Wall& wall, double x, double y, double reach, double& distance_m, double& dir_x,
               double& dir_y);
-
-/// One active contact. `j` < particle count: another disk; otherwise wall `j - count`.
-struct Contact {
-  std::uint32_t i = 0;
-  std::uint32_t j = 0;
-  double tangential_spring_m = 0;  // xi: accumulated tangential displacement
-  double rolling_rad = 0;          // the pair's relative rotation while in contact (capped)
-};
-
-/// A candidate pair's constants, from the two particles' masses and radii: sqrt(m* k_n) with the
-/// reduced mass m* (the dashpots), and the rolling radius r* (contact_law.hpp).
-struct PairConstants {
-  double sqrt_m_k_n = 0;
-  double rolling_radius_m = 0;
-};
 
 /// Where a step's time goes, accumulated when profiling is on (wall seconds; never in results).
 struct DemTimings {
@@ -163,6 +150,8 @@ class DemWorld {
   /// Starts accumulating timings (off by default: a clock read costs little, but nothing).
   void enable_profiling() { profiling_ = true; }
   const DemTimings& timings() const { return timings_; }
+  /// Which code evaluates the disk pairs (pair_forces.hpp); each gives the same bits.
+  void set_disk_pair_kernel(DiskPairKernel kernel) { disk_pair_kernel_ = kernel; }
   std::uint64_t contact_evaluations() const { return contact_evaluations_; }
 
  private:
@@ -176,9 +165,8 @@ class DemWorld {
   void capsule_forces();
 
   ContactParams params_;
-  double zeta_ = 0;              // params_.damping_ratio()
-  double sqrt_kt_ratio_ = 0;     // sqrt(k_t / k_n): the tangential dashpot from the normal one
-  double plastic_fraction_ = 0;  // 1 - 1 / unloading_stiffness_ratio: the latch's plastic overlap
+  LawConstants law_;  // from params_
+  DiskPairKernel disk_pair_kernel_ = DiskPairKernel::best;
   double gravity_;
   std::vector<Wall> walls_;
   Particles p_;
@@ -190,6 +178,8 @@ class DemWorld {
   std::vector<double> peak_overlap_m_;
   std::vector<double> previous_peak_overlap_m_;
   std::vector<PairConstants> pair_;  // beside contacts_, one per candidate
+  // The candidates' indices in contacts_, ascending: disk pairs (the kernel's) and walls.
+  std::vector<std::uint32_t> disk_pairs_, wall_pairs_;
   // Cell grid (rebuilt each step): particles of cell c are sorted_[start_[c] .. start_[c+1]).
   std::vector<std::uint32_t> cell_of_, start_, sorted_, fill_;
   std::vector<std::uint32_t> neighbours_;             // candidates of one particle, sorted by index
