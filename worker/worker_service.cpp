@@ -3,6 +3,7 @@
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
 #include <future>
 #include <map>
 #include <memory>
@@ -65,10 +66,21 @@ std::string handshake_refusal(const SocketEvent& event, bool curve) {
       return describe_protocol_error(event.value);
     case ZMQ_EVENT_HANDSHAKE_FAILED_NO_DETAIL:
       // With CURVE, a master that cannot decrypt our HELLO just closes the connection.
-      return curve ? "the CURVE handshake failed (" +
-                         std::string(zmq_strerror(static_cast<int>(event.value))) +
-                         "): is --curve-server-key the master's public.key?"
-                   : std::string();
+      if (curve) {
+        return "the CURVE handshake failed (" +
+               std::string(zmq_strerror(static_cast<int>(event.value))) +
+               "): is --curve-server-key the master's public.key?";
+      }
+      // Without: a CURVE master that reads our greeting first closes the connection before we
+      // read its own (whose mechanism would say why), and we see a broken pipe. Which of the two
+      // comes first is a race, which a busy machine tips this way nearly every time.
+      if (event.value == EPIPE || event.value == ECONNRESET) {
+        return "the master closed the connection during the handshake (" +
+               std::string(zmq_strerror(static_cast<int>(event.value))) +
+               "), as a master that uses CURVE does to a worker without keys: give this worker "
+               "--curve-server-key (the master's public.key) and --curve-secret-key";
+      }
+      return {};
     default:
       return {};
   }

@@ -166,7 +166,11 @@ TEST_F(Curve, WorkersWithAnUnknownKeyOrNoneGetNoTaskAndTheMasterLogsThem) {
       << master->describe();
   EXPECT_TRUE(wait_for_log(*stranger, "does not allow this worker's CURVE key"))
       << stranger->describe();
-  EXPECT_TRUE(wait_for_log(*keyless, "the master uses CURVE")) << keyless->describe();
+  // Either the master's mechanism (a mismatch) or its closing the connection first (a broken
+  // pipe) tells the keyless worker; which comes first is a race (worker_service.cpp).
+  EXPECT_TRUE(
+      wait_for_log(*keyless, "give this worker --curve-server-key (the master's public.key)"))
+      << keyless->describe();
   std::this_thread::sleep_for(500ms);
   EXPECT_EQ(last_generation(master->stdout_text()), 0u) << "a refused worker got tasks";
 
