@@ -27,6 +27,9 @@
 // rotation a sheared bed must have, and made the bed 4-10 times too strong in bearing (measured:
 // tests/sand/test_granular_laws.cpp, bench/RESULTS.md).
 //
+// The law's code is contact_law_lanes.hpp (one definition for one contact or several side by
+// side); this holds its parameters.
+//
 // Must never: allocate, branch on anything but the contact's own numbers, or do I/O.
 #pragma once
 
