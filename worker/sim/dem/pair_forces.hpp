@@ -22,7 +22,7 @@ namespace longjump::sim::dem {
 enum class DiskPairKernel {
   best,
   one_at_a_time,  // one contact a step of the loop (the law's scalar instantiation)
-  portable,       // four contacts at a time in the compiler's generic vectors (SSE2 on x86-64)
+  portable,       // two contacts at a time in the compiler's generic vectors (SSE2 on x86-64)
   avx2,           // four at a time in AVX2 registers (only where the processor has AVX2)
 };
 

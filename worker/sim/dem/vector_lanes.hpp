@@ -1,9 +1,9 @@
 // Several contacts side by side for contact_law_lanes.hpp: GCC's generic vectors of doubles,
 // which the compiler lowers to the instruction set of the translation unit that includes this
-// (two SSE2 registers each on x86-64, one AVX register with -mavx2). Each operation is the scalar
-// one lane by lane, to the bit: IEEE arithmetic, square root and division are correctly rounded
-// in every instruction set, max and min are the comparisons std::max and std::min make, abs and
-// copysign are the sign bit. Internal linkage, as contact_law_lanes.hpp says why.
+// (two lanes: one SSE2 register on x86-64; four: one AVX register with -mavx2). Each operation is
+// the scalar one lane by lane, to the bit: IEEE arithmetic, square root and division are correctly
+// rounded in every instruction set, max and min are the comparisons std::max and std::min make, abs
+// and copysign are the sign bit. Internal linkage, as contact_law_lanes.hpp says why.
 #pragma once
 
 #include <cstddef>
@@ -18,10 +18,15 @@
 namespace longjump::sim::dem {
 namespace {  // NOLINT(cert-dcl59-cpp, google-build-namespaces): internal linkage, above
 
-/// W doubles side by side. (Eight, wider than AVX2's registers, were twice as slow as four:
-/// GCC passes them through memory.)
+/// W doubles side by side, as wide as the instruction set's registers: wider, GCC passes them
+/// through memory (eight lanes on AVX2 were twice as slow as four, four on SSE2 1.7 times slower
+/// than one contact at a time; two on SSE2 are faster than one).
 template <std::size_t W>
 struct VectorOf;  // GCC drops a vector_size that depends on a template parameter: one each
+template <>
+struct VectorOf<2> {
+  typedef double type __attribute__((vector_size(16)));  // NOLINT(modernize-use-using)
+};
 template <>
 struct VectorOf<4> {
   typedef double type __attribute__((vector_size(32)));  // NOLINT(modernize-use-using)
