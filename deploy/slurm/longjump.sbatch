@@ -40,18 +40,9 @@ trap on_usr1 USR1
 # In the background, so that bash runs the trap at once instead of after srun returns.
 srun --kill-on-bad-exit=0 "$LONGJUMP_HOME/deploy/slurm/task.sh" "$@" &
 srun_pid=$!
-status=0
-while :; do
-  wait "$srun_pid" && status=0 || status=$?
-  kill -0 "$srun_pid" 2>/dev/null || break  # a trap ended `wait`, not srun
-done
-# If srun ended in the moment between a trap's ending `wait` (128 + the signal) and kill -0, its
-# own status is still to be had (as in task.sh's run_forwarding).
-if [ "$status" -gt 128 ]; then
-  again=0
-  wait "$srun_pid" 2>/dev/null || again=$?
-  [ "$again" -eq 127 ] || status=$again
-fi
+# shellcheck source=SCRIPTDIR/wait_for_exit.sh
+source "$LONGJUMP_HOME/deploy/slurm/wait_for_exit.sh"
+wait_for_exit "$srun_pid" && status=0 || status=$?
 
 # Complete: history.csv has a row for each of the config's generations. (Not archive.csv: the
 # master rewrites it after every generation, so it is there from the first one on.)

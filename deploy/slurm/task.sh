@@ -14,6 +14,8 @@ set -euo pipefail
 endpoint_file=$LONGJUMP_OUT/endpoint
 port=${LONGJUMP_PORT:-5555}
 curve=${LONGJUMP_CURVE_DIR:-$LONGJUMP_OUT/curve}
+# shellcheck source=SCRIPTDIR/wait_for_exit.sh
+source "$(dirname "${BASH_SOURCE[0]}")/wait_for_exit.sh"
 
 # Runs "$@" in the background and passes SIGTERM/SIGINT on: this shell is the task Slurm
 # signals, and it must outlive the program to clean up after it.
@@ -21,18 +23,7 @@ run_forwarding() {
   "$@" &
   local pid=$! status=0
   trap 'kill -TERM "$pid" 2>/dev/null || true' TERM INT
-  while :; do
-    wait "$pid" && status=0 || status=$?
-    kill -0 "$pid" 2>/dev/null || break
-  done
-  # A wait the trap interrupts returns 128 + the signal, not the program's status; if the program
-  # ended in the moment before kill -0, that status is still to be had from wait (127 once it has
-  # been had: the program's own exit by a signal).
-  if [ "$status" -gt 128 ]; then
-    local again=0
-    wait "$pid" 2>/dev/null || again=$?
-    [ "$again" -eq 127 ] || status=$again
-  fi
+  wait_for_exit "$pid" && status=0 || status=$?
   return "$status"
 }
 
