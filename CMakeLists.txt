@@ -17,6 +17,8 @@ option(LONGJUMP_FUZZ "Build the libFuzzer targets (clang++ only)" OFF)
 
 # Determinism (docs/design.md §7): no fast-math, no FMA contraction that depends on the target.
 add_compile_options(-fno-fast-math -ffp-contract=off)
+include(cmake/portable_flags.cmake)
+longjump_refuse_nonportable_flags()
 
 set(LONGJUMP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference)
