@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "tests/support/lab_bed.hpp"
 #include "worker/sim/dem/dem_world.hpp"
 #include "worker/sim/dem/settled_bed.hpp"
 
@@ -24,6 +25,8 @@ const double kMass = kDensity * std::numbers::pi * kRadius * kRadius * kDepth;
 ContactParams params(double restitution, double friction, double rolling = 0.0) {
   ContactParams p;
   p.k_n_N_per_m = 1e4;
+  p.k_t_over_k_n = 2.0 / 7.0;         // equal normal and tangential periods
+  p.unloading_stiffness_ratio = 1.0;  // elastic
   p.restitution = restitution;
   p.friction = friction;
   p.rolling_friction = rolling;
@@ -381,8 +384,8 @@ double capsule_fy(const std::vector<std::pair<double, double>>& disks, Kinematic
   DemWorld world(p, 0.0, {}, particles);
   world.set_frozen(all, true);
   capsule.footprint_width_m = footprint_width_m;
-  world.set_capsules({&capsule, 1});
   world.set_capsule_law({1e4, 0.5, 0.6});
+  world.set_capsules({&capsule, 1});
   world.reset_capsule_reactions();
   world.step(p.contact_duration_s(kMass) / 50);
   return world.capsule_reactions()[0].fy_N / static_cast<double>(world.capsule_evaluations());
@@ -569,10 +572,7 @@ void expect_same_bits(const KernelRun& a, const KernelRun& b) {
 // a kernel built for AVX-512, where GCC 12 fused a multiply with an add despite
 // -ffp-contract=off and this bed's forces differed in their last bit from the third step.)
 KernelRun slump_with(DiskPairKernel kernel, bool latching) {
-  BedSpec spec;
-  spec.length_m = 0.25;
-  spec.depth_m = 0.12;
-  spec.contact.k_n_N_per_m = 1e4;
+  BedSpec spec = testing::lab_bed_spec(0.25, 0.12);
   spec.contact.unloading_stiffness_ratio = latching ? 2.0 : 1.0;
   static const SettledBed latched = settle_bed(spec);
   spec.contact.unloading_stiffness_ratio = 1.0;

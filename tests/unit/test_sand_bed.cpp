@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/config.hpp"
+#include "tests/support/lab_bed.hpp"
 #include "worker/sim/dem/dem_world.hpp"
 #include "worker/sim/dem/settled_bed.hpp"
 #include "worker/sim/sand_model.hpp"
@@ -16,12 +17,7 @@ namespace longjump::sim::dem {
 namespace {
 
 BedSpec small_bed() {
-  BedSpec spec;
-  spec.length_m = 0.3;
-  spec.depth_m = 0.15;
-  spec.contact.k_n_N_per_m = 1e4;
-  spec.contact.restitution = 0.4;
-  spec.contact.friction = 0.5;
+  BedSpec spec = testing::lab_bed_spec(0.3, 0.15);
   spec.contact.rolling_friction = 0.2;
   return spec;
 }
@@ -124,6 +120,47 @@ TEST(SandBed, TheLatchingRatioIsCheckedAndSetsTheStep) {
 }
 
 // A bed needs more than four disk radii each way; the field that is too small is the one named.
+// The simulation's structs hold no model defaults of their own (worker/sim/unset.hpp: the
+// config owns them): a number left unset is refused by name, not run as a second default.
+TEST(SandBed, ANumberLeftUnsetIsRefusedByName) {
+  const auto error_of = [](const auto& run) -> std::string {
+    try {
+      run();
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  };
+  BedSpec spec = small_bed();
+  spec.pour_friction = BedSpec{}.pour_friction;
+  EXPECT_NE(error_of([&] { settle_bed(spec); }).find("sand.pour_friction = nan"),
+            std::string::npos);
+  spec = small_bed();
+  spec.contact.k_t_over_k_n = ContactParams{}.k_t_over_k_n;
+  EXPECT_NE(error_of([&] { settle_bed(spec); }).find("sand.tangential_stiffness_ratio = nan"),
+            std::string::npos);
+  spec = small_bed();
+  spec.particle_density_kg_m3 = BedSpec{}.particle_density_kg_m3;
+  EXPECT_NE(error_of([&] { settle_bed(spec); }).find("sand.particle_density_kg_m3 = nan"),
+            std::string::npos);
+  // A capsule with no law, and a law left unset.
+  const ContactParams contact = small_bed().contact;
+  Particles one;
+  one.add(0, 0.01, 0.005, 0.001);
+  DemWorld world(contact, 9.81, {}, one);
+  const KinematicCapsule capsule{};
+  EXPECT_NE(error_of([&] {
+              world.set_capsules({&capsule, 1});
+            }).find("set_capsule_law"),
+            std::string::npos);
+  CapsuleContactLaw law{1e6, 0.5, 0.6};
+  law.friction = CapsuleContactLaw{}.friction;
+  EXPECT_NE(error_of([&] { world.set_capsule_law(law); }).find("sand.body_friction = nan"),
+            std::string::npos);
+  EXPECT_EQ(error_of([&] { world.set_capsule_law({1e6, 0.5, 0.6}); }), "");
+  EXPECT_EQ(error_of([&] { world.set_capsules({&capsule, 1}); }), "");
+}
+
 TEST(SandBed, ABedTooSmallForItsDisksNamesTheFieldThatIsTooSmall) {
   const RunConfig base = make_effective(load_preset("paper-case1"));
   const auto error_of = [](const RunConfig& c) -> std::string {

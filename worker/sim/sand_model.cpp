@@ -78,6 +78,7 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   dem::ContactParams body_law;
   body_law.k_n_N_per_m = c.body_stiffness_n_per_m();
   body_law.restitution = c.body_restitution();
+  body_law.unloading_stiffness_ratio = 1.0;  // the body's contact is elastic (with its dashpot)
   m.body.law.stiffness_N_per_m = c.body_stiffness_n_per_m();
   m.body.law.damping_ratio = body_law.damping_ratio();
   m.body.law.friction = c.body_friction();

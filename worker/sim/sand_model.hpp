@@ -18,14 +18,16 @@
 #include "worker/sim/dem/capsule_contact.hpp"
 #include "worker/sim/dem/settled_bed.hpp"
 #include "worker/sim/rft.hpp"
+#include "worker/sim/unset.hpp"
 
 namespace longjump::sim {
 
+// Set by build_sand_model from the config (no defaults of its own, worker/sim/unset.hpp).
 struct BodySandContact {
-  dem::CapsuleContactLaw law;  // each segment's capsule against a disk
-  double width_scale = 15;     // body width / out-of-plane depth: slab forces to body forces
-  double slab_depth_m = 0.02;  // the slab's out-of-plane depth
-  bool plane_strain_correction = true;  // sand.plane_strain_correction
+  dem::CapsuleContactLaw law;      // each segment's capsule against a disk
+  double width_scale = kUnset;     // body width / out-of-plane depth: slab forces to body forces
+  double slab_depth_m = kUnset;    // the slab's out-of-plane depth
+  bool plane_strain_correction{};  // sand.plane_strain_correction
 
   /// Slab forces to body forces for a segment `width_m` across (0: the body's width).
   double scale_for(double width_m) const {

@@ -18,14 +18,16 @@
 #include <cstddef>
 #include <limits>
 
+#include "worker/sim/unset.hpp"
+
 namespace longjump::sim::dem {
 
 /// The capsule-disk contact law (from sand.body_stiffness_N_per_m, body_restitution,
-/// body_friction).
+/// body_friction; no defaults of its own, worker/sim/unset.hpp).
 struct CapsuleContactLaw {
-  double stiffness_N_per_m = 1e6;
-  double damping_ratio = 0.5;  // zeta, of the critical damping 2 sqrt(m_disk k)
-  double friction = 0.6;
+  double stiffness_N_per_m = kUnset;
+  double damping_ratio = kUnset;  // zeta, of the critical damping 2 sqrt(m_disk k)
+  double friction = kUnset;
 };
 
 /// A capsule's shape and rigid motion at the instant of the next step's force evaluations.

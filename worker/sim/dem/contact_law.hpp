@@ -35,19 +35,23 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+
+#include "worker/sim/unset.hpp"
 
 namespace longjump::sim::dem {
 
+// No defaults (worker/sim/unset.hpp): the sand's come from the config (sand.*).
 struct ContactParams {
-  double k_n_N_per_m = 0;           // normal stiffness (per unit out-of-plane depth folded in)
-  double k_t_over_k_n = 2.0 / 7.0;  // tangential stiffness ratio (2/7 gives equal periods)
-  double restitution = 0.4;         // normal coefficient of restitution, (0, 1]
-  double friction = 0.5;            // Coulomb coefficient mu
-  double rolling_friction = 0.35;   // mu_r, dimensionless (times r* gives a lever arm)
+  double k_n_N_per_m = kUnset;       // normal stiffness (per unit out-of-plane depth folded in)
+  double k_t_over_k_n = kUnset;      // tangential stiffness ratio (2/7 gives equal periods)
+  double restitution = kUnset;       // normal coefficient of restitution, (0, 1]
+  double friction = kUnset;          // Coulomb coefficient mu
+  double rolling_friction = kUnset;  // mu_r, dimensionless (times r* gives a lever arm)
   // Walton & Braun 1986: the normal spring unloads this many times stiffer than it loads (1: an
   // elastic spring). A free pair then separates with sqrt(1 / ratio) of its approach speed from
   // the spring alone, before the dashpot's loss.
-  double unloading_stiffness_ratio = 1.0;
+  double unloading_stiffness_ratio = kUnset;
 
   /// zeta of the normal dashpot for this restitution.
   double damping_ratio() const {
@@ -84,5 +88,7 @@ LawConstants law_constants(const ContactParams& p);
 
 /// Throws std::invalid_argument naming the field, its value and the allowed range.
 void validate_contact_params(const ContactParams& p);
+/// Throws std::invalid_argument "field = value is not allowed (allowed: ...)" unless ok.
+void check_field(bool ok, const std::string& field, double value, const std::string& allowed);
 
 }  // namespace longjump::sim::dem

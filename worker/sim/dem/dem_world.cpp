@@ -10,14 +10,15 @@
 #include "worker/sim/dem/contact_law_lanes.hpp"
 
 namespace longjump::sim::dem {
-namespace {
 
-void check(bool ok, const std::string& field, double value, const std::string& allowed) {
+void check_field(bool ok, const std::string& field, double value, const std::string& allowed) {
   if (!ok) {
     throw std::invalid_argument(field + " = " + std::to_string(value) +
                                 " is not allowed (allowed: " + allowed + ")");
   }
 }
+
+namespace {
 
 // The rolling radius r* = r_i r_j / (r_i + r_j) of a pair; against a wall (r_j = 0), r_i.
 inline double rolling_radius(double r_i, double r_j) {
@@ -102,18 +103,19 @@ LawConstants law_constants(const ContactParams& p) {
 }
 
 void validate_contact_params(const ContactParams& p) {
-  check(p.k_n_N_per_m > 0 && std::isfinite(p.k_n_N_per_m), "sand.normal_stiffness_N_per_m",
-        p.k_n_N_per_m, "a finite number > 0");
-  check(p.k_t_over_k_n > 0 && p.k_t_over_k_n <= 1, "sand.tangential_stiffness_ratio",
-        p.k_t_over_k_n, "more than 0 and at most 1");
-  check(p.restitution > 0 && p.restitution <= 1, "sand.restitution", p.restitution,
-        "more than 0 and at most 1");
-  check(p.friction >= 0 && std::isfinite(p.friction), "sand.friction", p.friction,
-        "a finite number >= 0");
-  check(p.rolling_friction >= 0 && std::isfinite(p.rolling_friction), "sand.rolling_friction",
-        p.rolling_friction, "a finite number >= 0");
-  check(p.unloading_stiffness_ratio >= 1 && std::isfinite(p.unloading_stiffness_ratio),
-        "sand.unloading_stiffness_ratio", p.unloading_stiffness_ratio, "a finite number >= 1");
+  check_field(p.k_n_N_per_m > 0 && std::isfinite(p.k_n_N_per_m), "sand.normal_stiffness_N_per_m",
+              p.k_n_N_per_m, "a finite number > 0");
+  check_field(p.k_t_over_k_n > 0 && p.k_t_over_k_n <= 1, "sand.tangential_stiffness_ratio",
+              p.k_t_over_k_n, "more than 0 and at most 1");
+  check_field(p.restitution > 0 && p.restitution <= 1, "sand.restitution", p.restitution,
+              "more than 0 and at most 1");
+  check_field(p.friction >= 0 && std::isfinite(p.friction), "sand.friction", p.friction,
+              "a finite number >= 0");
+  check_field(p.rolling_friction >= 0 && std::isfinite(p.rolling_friction), "sand.rolling_friction",
+              p.rolling_friction, "a finite number >= 0");
+  check_field(p.unloading_stiffness_ratio >= 1 && std::isfinite(p.unloading_stiffness_ratio),
+              "sand.unloading_stiffness_ratio", p.unloading_stiffness_ratio,
+              "a finite number >= 1");
 }
 
 void Particles::add(double x_m, double y_m, double radius_m, double mass_kg) {
@@ -150,7 +152,22 @@ DemWorld::DemWorld(const ContactParams& params, double gravity_mps2, std::vector
   for (const double r : p_.radius) max_radius_ = std::max(max_radius_, r);
 }
 
+void DemWorld::set_capsule_law(const CapsuleContactLaw& law) {
+  check_field(law.stiffness_N_per_m > 0 && std::isfinite(law.stiffness_N_per_m),
+              "sand.body_stiffness_N_per_m", law.stiffness_N_per_m, "a finite number > 0");
+  check_field(law.damping_ratio >= 0 && std::isfinite(law.damping_ratio),
+              "the body contact's damping ratio (from sand.body_restitution)", law.damping_ratio,
+              "a finite number >= 0");
+  check_field(law.friction >= 0 && std::isfinite(law.friction), "sand.body_friction", law.friction,
+              "a finite number >= 0");
+  capsule_law_ = law;
+}
+
 void DemWorld::set_capsules(std::span<const KinematicCapsule> capsules) {
+  // A capsule needs its law first: set_capsule_law (an unset law is NaN, worker/sim/unset.hpp).
+  if (!capsules.empty() && std::isnan(capsule_law_.stiffness_N_per_m)) {
+    throw std::logic_error("DemWorld: set_capsule_law before set_capsules");
+  }
   if (capsules.size() != capsules_.size()) {
     reactions_.assign(capsules.size(), CapsuleReaction{});
     capsule_evaluations_ = 0;

@@ -81,7 +81,8 @@ class DemWorld {
   /// (times its reaction_scale) to capsule_reactions(). A different number of capsules than
   /// before resets the reactions.
   void set_capsules(std::span<const KinematicCapsule> capsules);
-  void set_capsule_law(const CapsuleContactLaw& law) { capsule_law_ = law; }
+  /// Throws std::invalid_argument naming a field out of range; set_capsules needs it first.
+  void set_capsule_law(const CapsuleContactLaw& law);
   /// Zeroes the reactions and the evaluation count (e.g. at the start of a body step).
   void reset_capsule_reactions();
   /// One per capsule, summed over the force evaluations since the last reset.

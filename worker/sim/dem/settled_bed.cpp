@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "common/rng.hpp"
 
@@ -50,6 +51,20 @@ double bed_time_step_s(const BedSpec& spec) {
 }
 
 SettledBed settle_bed(const BedSpec& spec) {
+  // Each number a config sets, by its field (NaN: left unset, worker/sim/unset.hpp).
+  check_field(spec.particle_density_kg_m3 > 0 && std::isfinite(spec.particle_density_kg_m3),
+              "sand.particle_density_kg_m3", spec.particle_density_kg_m3, "a finite number > 0");
+  check_field(spec.out_of_plane_depth_m > 0 && std::isfinite(spec.out_of_plane_depth_m),
+              "sand.out_of_plane_depth_m", spec.out_of_plane_depth_m, "a finite number > 0");
+  check_field(std::isfinite(spec.gravity_mps2), "body.gravity_mps2", spec.gravity_mps2,
+              "a finite number");
+  check_field(spec.settle_time_limit_s >= 0 && std::isfinite(spec.settle_time_limit_s),
+              "sand.settle_time_limit_s", spec.settle_time_limit_s, "a finite number >= 0");
+  check_field(spec.settle_speed_mps > 0 && std::isfinite(spec.settle_speed_mps),
+              "sand.settle_speed_mps", spec.settle_speed_mps, "a finite number > 0");
+  check_field(spec.pour_friction >= 0 && std::isfinite(spec.pour_friction), "sand.pour_friction",
+              spec.pour_friction, "a finite number >= 0");
+  validate_contact_params(spec.contact);
   if (!(spec.min_radius_m > 0 && spec.min_radius_m <= spec.max_radius_m)) {
     throw std::invalid_argument("sand radii: need 0 < min_radius_m <= max_radius_m");
   }

@@ -10,26 +10,29 @@
 #include <cstdint>
 
 #include "worker/sim/dem/dem_world.hpp"
+#include "worker/sim/unset.hpp"
 
 namespace longjump::sim::dem {
 
+// The numbers a config sets (sand.*) have no defaults here (worker/sim/unset.hpp); the last
+// three, which no config sets, are the settling's own.
 struct BedSpec {
-  double length_m = 0.5;  // along x, from x = 0
-  double depth_m = 0.3;   // the bed fills y in [-depth, 0]
-  double min_radius_m = 0.004;
-  double max_radius_m = 0.006;
-  double particle_density_kg_m3 = 2650;
-  double out_of_plane_depth_m = 0.01;  // disks are cylinders of this length
+  double length_m = kUnset;  // along x, from x = 0
+  double depth_m = kUnset;   // the bed fills y in [-depth, 0]
+  double min_radius_m = kUnset;
+  double max_radius_m = kUnset;
+  double particle_density_kg_m3 = kUnset;
+  double out_of_plane_depth_m = kUnset;  // disks are cylinders of this length
   ContactParams contact;
-  double gravity_mps2 = 9.81;
-  double dt_s = 0;                   // 0: t_c / 20 of the lightest pair
-  double settle_time_limit_s = 2.0;  // at most this much settling
-  double settle_speed_mps = 0.005;   // settled when every disk is slower
-  std::uint64_t seed = 1;
+  double gravity_mps2 = kUnset;
+  double dt_s = 0;                      // 0: t_c / 20 of the lightest pair
+  double settle_time_limit_s = kUnset;  // at most this much settling
+  double settle_speed_mps = kUnset;     // settled when every disk is slower
+  std::uint64_t seed = 0;               // sand.bed_seed (an integer: no unset value)
   // Friction while pouring: below the real friction it packs the bed denser than frictional
   // disks settle to by themselves (a compacted bed); the pit's raked bed pours with the real
   // friction (the presets). The cut bed then settles again with the real friction.
-  double pour_friction = 0.1;
+  double pour_friction = kUnset;
   // The pour settles with the stiffness scaled by this (a step 1/sqrt(scale) times longer), then
   // the bed settles briefly at the real stiffness: the same rest state at a fraction of the cost.
   double pour_stiffness_scale = 0.1;
