@@ -58,6 +58,7 @@ add_library(longjump_master STATIC
   report/selection.cpp
   report/solution_files.cpp
   report/svg_chart.cpp
+  memory_limit.cpp
   run_driver.cpp
   run_state.cpp
   zap_handler.cpp)

@@ -2,16 +2,13 @@
 
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
 #include <iterator>
-#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -29,6 +26,7 @@
 #include "master/in_process_evaluator.hpp"
 #include "master/local_workers.hpp"
 #include "master/master_service.hpp"
+#include "master/memory_limit.hpp"
 #include "master/metrics/server.hpp"
 #include "master/metrics_publisher.hpp"
 #include "master/output_lock.hpp"
@@ -77,19 +75,6 @@ v1::Evaluation evaluation_of(const std::string& genome, const v1::Result& result
   return e;
 }
 
-// The memory this machine lets the master have: its physical memory, or a cgroup v2 limit below
-// it (a container's).
-std::uint64_t usable_memory_bytes() {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  std::uint64_t bytes = pages > 0 && page > 0
-                            ? static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page)
-                            : std::numeric_limits<std::uint64_t>::max();
-  std::ifstream limit("/sys/fs/cgroup/memory.max");
-  std::uint64_t cgroup = 0;
-  if (limit >> cgroup) bytes = std::min(bytes, cgroup);  // "max" (no limit) does not parse
-  return bytes;
-}
-
 std::string gigabytes(std::uint64_t bytes) {
   char text[32];
   std::snprintf(text, sizeof text, "%.1f GB", static_cast<double>(bytes) / 1e9);
@@ -100,13 +85,14 @@ std::string gigabytes(std::uint64_t bytes) {
 // generation with a bare std::bad_alloc, or be killed; and every resume the same way.
 void check_selection_fits_in_memory(const RunConfig& c) {
   const std::size_t n = std::size_t{c.population()} + c.archive_size();
-  const std::uint64_t need = spea2::selection_peak_bytes(n), have = usable_memory_bytes();
-  if (need > have) {
+  const std::uint64_t need = spea2::selection_peak_bytes(n);
+  const MemoryLimit have = memory_limit();
+  if (need > have.bytes) {
     throw RunError("population " + std::to_string(c.population()) + " + archive_size " +
                    std::to_string(c.archive_size()) + ": SPEA2's selection holds " +
                    std::to_string(n) + " x " + std::to_string(n) + " matrices of about " +
-                   gigabytes(need) + ", more than the " + gigabytes(have) +
-                   " this machine has (lower population or archive_size)");
+                   gigabytes(need) + ", more than the " + gigabytes(have.bytes) + " that " +
+                   have.source + " allows (lower population or archive_size)");
   }
 }
 

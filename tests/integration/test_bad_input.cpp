@@ -92,6 +92,31 @@ TEST_F(BadInput, APopulationWhoseSelectionDoesNotFitInMemoryIsRefusedBeforeItRun
                   "lower population or archive_size"});
 }
 
+// The same under an address-space limit (ulimit -v; prlimit --as here) of 4 GB on a machine with
+// more: population 10000 (archive as large) needs 20000^2 x 12 bytes = 4.8 GB, refused naming the
+// limit, before the bad_alloc it would meet.
+TEST_F(BadInput, ASelectionLargerThanTheAddressSpaceLimitIsRefusedNamingTheLimit) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space: no program of this "
+                  "build starts under ulimit -v";
+#endif
+  const fs::path out = dir() / "out";
+  auto master =
+      start("/usr/bin/prlimit", "limited",
+            {"--as=4000000000", master_binary().string(), "--preset", "zdt1", "--generations", "2",
+             "--population", "10000", "--out", out.string(), "--local-workers", "1"});
+  master->wait(20s);
+  ASSERT_TRUE(master->status().exited) << master->describe();
+  EXPECT_NE(master->status().code, 0) << master->describe();
+  for (const std::string needle :
+       {"population 10000 + archive_size 10000", "4.8 GB",
+        "more than the 4.0 GB that the address-space limit (ulimit -v) allows"}) {
+    EXPECT_NE(master->stderr_text().find(needle), std::string::npos)
+        << "stderr does not name \"" << needle << "\": " << master->describe();
+  }
+  EXPECT_FALSE(fs::exists(out)) << "a refused run created " << out;
+}
+
 TEST_F(BadInput, MutationRateAboveOneIsRefused) {
   expect_refused(plus(zdt1_small(), {"--mutation-rate", "1.5"}),
                  {"mutation_rate", "1.5", "allowed"});

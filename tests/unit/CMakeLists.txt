@@ -4,6 +4,7 @@ longjump_test(test_spea2 LABEL unit SOURCES test_spea2.cpp test_variation.cpp te
   LIBS longjump_spea2)
 longjump_test(test_scheduler LABEL unit SOURCES test_scheduler.cpp LIBS longjump_master)
 longjump_test(test_failure_tally LABEL unit SOURCES test_failure_tally.cpp LIBS longjump_master)
+longjump_test(test_memory_limit LABEL unit SOURCES test_memory_limit.cpp LIBS longjump_master)
 longjump_test(test_checkpoint LABEL unit SOURCES test_checkpoint.cpp LIBS longjump_master)
 longjump_test(test_run_state LABEL unit SOURCES test_run_state.cpp LIBS longjump_master)
 longjump_test(test_envelope LABEL unit SOURCES test_envelope.cpp LIBS longjump_master)
