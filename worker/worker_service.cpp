@@ -218,9 +218,16 @@ class WorkerSession {
         send(dealer, heartbeat);
         next_heartbeat = now + std::chrono::duration_cast<Clock::duration>(interval);
       }
+      // Until the next heartbeat, or before a Welcome (which starts them) until the master is
+      // given up for lost; at most 100 ms, to see a stop or a finished build. (next_heartbeat
+      // does not move before a Welcome: once it had passed, the poll did not wait at all, and a
+      // worker waiting for a master not up yet spun at 40 % of a core.)
+      const auto wake =
+          welcomed ? next_heartbeat
+                   : last_heard + std::chrono::duration_cast<Clock::duration>(interval * liveness);
       const auto wait =
           std::chrono::duration_cast<std::chrono::milliseconds>(std::min<Clock::duration>(
-              std::chrono::duration_cast<Clock::duration>(next_heartbeat - Clock::now()),
+              std::chrono::duration_cast<Clock::duration>(wake - Clock::now()),
               std::chrono::milliseconds(100)));
       std::array<zmq::pollitem_t, 2> items = {zmq::pollitem_t{dealer.handle(), 0, ZMQ_POLLIN, 0},
                                               zmq::pollitem_t{results_.handle(), 0, ZMQ_POLLIN, 0}};

@@ -282,6 +282,7 @@ struct ProcStat {
   std::string comm;
   char state = '?';
   pid_t ppid = 0;
+  unsigned long long utime_ticks = 0, stime_ticks = 0;  // CPU time in user and kernel mode
 };
 
 // Parses /proc/PID/stat: "pid (comm) state ppid ..."; comm may hold spaces and parentheses.
@@ -295,6 +296,10 @@ bool read_proc_stat(pid_t pid, ProcStat& out) {
   long ppid = 0;
   rest >> out.state >> ppid;
   out.ppid = static_cast<pid_t>(ppid);
+  // Fields 5 to 13 (pgrp ... cmajflt), then 14 and 15: utime and stime (proc(5)).
+  std::string skipped;
+  for (int field = 5; field <= 13; ++field) rest >> skipped;
+  rest >> out.utime_ticks >> out.stime_ticks;
   return static_cast<bool>(rest);
 }
 
@@ -332,6 +337,13 @@ std::optional<MemoryStatus> memory_status(pid_t pid) {
   }
   if (found != 2) return std::nullopt;
   return status;
+}
+
+std::optional<double> cpu_time_s(pid_t pid) {
+  ProcStat stat;
+  if (!read_proc_stat(pid, stat)) return std::nullopt;
+  return static_cast<double>(stat.utime_ticks + stat.stime_ticks) /
+         static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
 bool process_gone(pid_t pid) {

@@ -141,6 +141,9 @@ struct MemoryStatus {
 /// Nullopt when the process is gone (or its status has no such lines).
 std::optional<MemoryStatus> memory_status(pid_t pid);
 
+/// The CPU time (user and kernel) `pid` has used, from /proc/PID/stat; nullopt when it is gone.
+std::optional<double> cpu_time_s(pid_t pid);
+
 /// True when `pid` no longer runs: no /proc entry, or a zombie (which is reaped if it is ours).
 bool process_gone(pid_t pid);
 
