@@ -1,6 +1,7 @@
 #include "master/scheduler.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace longjump {
 namespace {
@@ -84,6 +85,12 @@ Completion Scheduler::complete(const PeerId& peer, std::uint64_t task_id, std::u
 bool Scheduler::reject(const PeerId& peer, std::uint64_t task_id) {
   ++counters_.rejected_results;
   const auto task = outstanding_.find(task_id);
+  if (const auto w = workers_.find(peer); w != workers_.end()) {
+    // Whichever attempt it answered, it is done with this task's copies.
+    auto& abandoned = w->second.abandoned;
+    abandoned.erase(abandoned.lower_bound({task_id, 0}),
+                    abandoned.upper_bound({task_id, std::numeric_limits<std::uint32_t>::max()}));
+  }
   if (task != outstanding_.end()) {
     task->second.avoid.insert(peer);
     // A copy still in flight elsewhere (a backup) is left to answer.
@@ -153,9 +160,12 @@ std::vector<Dispatch> Scheduler::dispatch(SteadyTime now) {
       continue;
     }
     Task& task = task_it->second;
-    // Least loaded relative to capacity; the map order breaks ties by peer id. Quarantined
-    // workers get nothing; a worker whose result for this task was unusable, only when no
-    // other worker is registered to take it later.
+    // Least loaded relative to capacity; the map order breaks ties by peer id. A worker's load
+    // counts the copies taken off it that it still computes (a lease run out, a backup race
+    // lost): a worker that holds its tasks without answering fills up rather than being given
+    // more. Quarantined workers get nothing; a worker whose result for this task was unusable,
+    // or whose lease on it ran out, only when no other worker is registered to take it later.
+    const auto load = [](const Worker& w) { return w.in_flight.size() + w.abandoned.size(); };
     Worker* best = nullptr;
     const PeerId* best_peer = nullptr;
     bool any_free = false, another_exists = false;
@@ -164,16 +174,18 @@ std::vector<Dispatch> Scheduler::dispatch(SteadyTime now) {
       const bool avoided = task.avoid.count(peer) != 0;
       another_exists = another_exists || !avoided;
       const std::size_t capacity = std::size_t{w.slots} * settings_.tasks_per_slot;
-      if (w.in_flight.size() >= capacity) continue;
+      if (load(w) >= capacity) continue;
       any_free = true;
       if (avoided) continue;
-      if (best == nullptr || w.in_flight.size() * best->slots < best->in_flight.size() * w.slots) {
+      if (best == nullptr || load(w) * best->slots < load(*best) * w.slots) {
         best = &w;
         best_peer = &peer;
       }
     }
     if (best == nullptr && !another_exists) {
-      for (auto& [peer, w] : workers_) {  // only avoided workers are left: try one again
+      // Only avoided workers are left: try one again, by what it holds now (a lone worker gets
+      // its expired task back, as its lease said).
+      for (auto& [peer, w] : workers_) {
         if (w.strikes >= settings_.quarantine_after) continue;
         if (w.in_flight.size() >= std::size_t{w.slots} * settings_.tasks_per_slot) continue;
         if (best == nullptr ||
@@ -183,7 +195,7 @@ std::vector<Dispatch> Scheduler::dispatch(SteadyTime now) {
         }
       }
     }
-    if (!any_free) break;
+    if (!any_free && best == nullptr) break;
     queue_.pop_front();
     if (best == nullptr) {
       waiting.push_back(task_id);
@@ -292,6 +304,7 @@ std::vector<PeerId> Scheduler::expire(SteadyTime now) {
     for (const auto& peer : ended) {
       if (const auto w = workers_.find(peer); w != workers_.end())
         w->second.abandoned.insert({it->first, task.at.at(peer).attempt});
+      task.avoid.insert(peer);  // its requeued copy goes elsewhere if it can
       drop_copy(it->first, task, peer);
     }
   }

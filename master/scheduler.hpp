@@ -148,7 +148,7 @@ class Scheduler {
     std::uint32_t next_attempt = 0;
     std::map<PeerId, Copy> at;              // where it is in flight: at most one backup besides
     std::map<std::uint32_t, PeerId> given;  // attempt -> the peer it was dispatched to
-    std::set<PeerId> avoid;                 // peers whose result for it was unusable
+    std::set<PeerId> avoid;  // peers whose result for it was unusable, or whose lease ran out
   };
 
   /// Takes the copy of `task_id` off `peer` (its slot freed); a task left with no copy goes

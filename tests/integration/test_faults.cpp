@@ -75,7 +75,13 @@ TEST_F(Faults, LocalWorkerKilledMidTaskIsReplacedAndResultsAreIdentical) {
             std::string::npos)
       << err;
   EXPECT_GE(service_counter(err, "lost").value_or(0), 1u) << err;
-  EXPECT_GE(service_counter(err, "tasks re-dispatched").value_or(0), 1u) << err;
+  // Its tasks ran elsewhere: backed up as stragglers by the idle worker, or re-dispatched when
+  // it was declared dead. (Once backed up, the copies it held count against its capacity, so
+  // the dead identity is given nothing more to re-dispatch.)
+  EXPECT_GE(service_counter(err, "tasks re-dispatched").value_or(0) +
+                service_counter(err, "task backups").value_or(0),
+            1u)
+      << err;
   EXPECT_GE(service_counter(err, "workers joined").value_or(0), 3u) << err;
   expect_same_results(expected, out);
 }

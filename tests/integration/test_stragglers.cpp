@@ -59,8 +59,10 @@ TEST_F(Stragglers, AFrozenWorkersTasksAreBackedUpAndTheRunGoesOnAtFullPace) {
   const std::string err = master.stderr_text();
   const auto backups = service_counter(err, "task backups");
   ASSERT_TRUE(backups.has_value()) << err;
-  // At least one for each generation the worker was frozen through.
-  EXPECT_GE(*backups, to - from) << err;
+  // The tasks it held when it froze. Those copies then count against its capacity (it still
+  // computes them, as far as the master knows), so it is given nothing of the later generations
+  // while frozen: before 2026-12-24 it was given two tasks a generation, each backed up in turn.
+  EXPECT_GE(*backups, 1u) << err;
   const std::string history = read_file(run.out / "history.csv");
   EXPECT_EQ(last_row_field(history, "backups"), std::to_string(*backups)) << history;
   EXPECT_EQ(service_counter(err, "lost").value_or(1), 0u) << err;

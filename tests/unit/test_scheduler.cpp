@@ -82,6 +82,59 @@ TEST(Scheduler, ExpiredLeaseIsRedispatchedAndEitherResultCompletes) {
   EXPECT_EQ(s.complete("a", 5, 1, t0), Completion::kLate);       // the second is a late duplicate
 }
 
+// A worker that lets a lease run out while it stays alive (heartbeating, but its evaluation not
+// returning) does not get that task back while another worker can take it, and the copy it still
+// computes counts against its capacity: it fills up instead of being given the next task. When it
+// answers at last, its answer completes the task (any attempt's result is the same) and it is
+// free again. (Found by review: the requeued task went straight back to it, the tie to the lower
+// peer id.)
+TEST(Scheduler, AWorkerWhoseLeaseRanOutGetsNeitherThatTaskBackNorMoreWhileItComputesIt) {
+  SchedulerSettings one_each = settings();
+  one_each.tasks_per_slot = 1;
+  Scheduler s(one_each);
+  s.worker_joined("a", "wa", 1, t0);
+  s.worker_joined("b", "wb", 1, t0);
+  s.add_task(1);
+  s.add_task(2);
+  const auto first = s.dispatch(t0);
+  ASSERT_EQ(first.size(), 2u);
+  ASSERT_EQ(first[0].peer, "a");  // task 1
+  EXPECT_EQ(s.complete("b", 2, 0, t0 + seconds(1)), Completion::kCompleted);
+  for (int i = 1; i <= 11; ++i) {
+    s.heard_from("a", t0 + seconds(i));
+    s.heard_from("b", t0 + seconds(i));
+  }
+  EXPECT_TRUE(s.expire(t0 + seconds(11)).empty());  // a's lease of 10 s ran out; both alive
+  const auto again = s.dispatch(t0 + seconds(11));
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].peer, "b");
+  EXPECT_EQ(again[0].task_id, 1u);
+  EXPECT_EQ(again[0].attempt, 1u);
+  s.add_task(3);
+  EXPECT_TRUE(s.dispatch(t0 + seconds(11)).empty());  // b holds task 1, a still computes it
+  EXPECT_EQ(s.complete("a", 1, 0, t0 + seconds(12)), Completion::kCompleted);
+  const auto third = s.dispatch(t0 + seconds(12));
+  ASSERT_EQ(third.size(), 1u);
+  EXPECT_EQ(third[0].peer, "a");  // b now computes the losing copy of task 1
+  EXPECT_EQ(third[0].task_id, 3u);
+}
+
+// A lone worker gets its expired task back, whatever it still holds: nothing else could run it.
+TEST(Scheduler, ALoneWorkerGetsItsExpiredTaskBack) {
+  SchedulerSettings one_each = settings();
+  one_each.tasks_per_slot = 1;
+  Scheduler s(one_each);
+  s.worker_joined("a", "wa", 1, t0);
+  s.add_task(1);
+  ASSERT_EQ(s.dispatch(t0).size(), 1u);
+  for (int i = 1; i <= 11; ++i) s.heard_from("a", t0 + seconds(i));
+  s.expire(t0 + seconds(11));
+  const auto again = s.dispatch(t0 + seconds(11));
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].peer, "a");
+  EXPECT_EQ(again[0].attempt, 1u);
+}
+
 // A result for an outstanding task from a peer that was not given that attempt (another peer's
 // task, or an attempt never dispatched) does not complete it.
 TEST(Scheduler, AResultForATaskOrAttemptNotGivenIsNotTaken) {
