@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "master/scheduler.hpp"
 
 namespace longjump {
@@ -18,6 +20,15 @@ SchedulerSettings settings() {
 }
 
 const SteadyTime t0{};
+
+// Workers a and b of one slot each, tasks 1 and 2, dispatched at t0.
+std::vector<Dispatch> two_workers_two_tasks(Scheduler& s) {
+  s.worker_joined("a", "wa", 1, t0);
+  s.worker_joined("b", "wb", 1, t0);
+  s.add_task(1);
+  s.add_task(2);
+  return s.dispatch(t0);
+}
 
 TEST(Scheduler, FillsEachWorkerUpToSlotsTimesTasksPerSlot) {
   Scheduler s(settings());
@@ -92,11 +103,7 @@ TEST(Scheduler, AWorkerWhoseLeaseRanOutGetsNeitherThatTaskBackNorMoreWhileItComp
   SchedulerSettings one_each = settings();
   one_each.tasks_per_slot = 1;
   Scheduler s(one_each);
-  s.worker_joined("a", "wa", 1, t0);
-  s.worker_joined("b", "wb", 1, t0);
-  s.add_task(1);
-  s.add_task(2);
-  const auto first = s.dispatch(t0);
+  const auto first = two_workers_two_tasks(s);
   ASSERT_EQ(first.size(), 2u);
   ASSERT_EQ(first[0].peer, "a");  // task 1
   EXPECT_EQ(s.complete("b", 2, 0, t0 + seconds(1)), Completion::kCompleted);
@@ -139,11 +146,7 @@ TEST(Scheduler, ALoneWorkerGetsItsExpiredTaskBack) {
 // task, or an attempt never dispatched) does not complete it.
 TEST(Scheduler, AResultForATaskOrAttemptNotGivenIsNotTaken) {
   Scheduler s(settings());
-  s.worker_joined("a", "wa", 1, t0);
-  s.worker_joined("b", "wb", 1, t0);
-  s.add_task(1);
-  s.add_task(2);
-  const auto sent = s.dispatch(t0);
+  const auto sent = two_workers_two_tasks(s);
   ASSERT_EQ(sent.size(), 2u);
   const PeerId holder = sent[0].peer, other = sent[1].peer;
   EXPECT_EQ(s.complete(other, sent[0].task_id, 0, t0), Completion::kNotGiven);
