@@ -34,6 +34,10 @@ class BatchEvaluator {
   /// returns the results it has; the rest are unset.
   virtual BatchOutcome evaluate(const std::vector<std::string>& genomes,
                                 const BatchHooks& hooks) = 0;
+  /// Runs `work`, the driver's own computing between batches (selection, the checkpoint, the
+  /// outputs), and rethrows what it throws. An evaluator with peers keeps them served meanwhile:
+  /// a long selection or a slow disk must not look like a lost master to its workers.
+  virtual void while_busy(const std::function<void()>& work) { work(); }
 };
 
 }  // namespace longjump

@@ -3,7 +3,10 @@
 #include <sodium.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
+#include <future>
 #include <stdexcept>
 
 #include "common/envelope.hpp"
@@ -18,6 +21,12 @@ using Clock = std::chrono::steady_clock;
 // heartbeats and dispatch.
 constexpr int kMaxMessagesPerPoll = 10000;
 
+// A batch that no worker can take (none connected, or every one quarantined) waits for one, and
+// says so: first after this long (local workers register within a second or so), then every
+// kNoWorkerWarningEvery while it lasts.
+constexpr auto kNoWorkerWarningAfter = std::chrono::seconds(10);
+constexpr auto kNoWorkerWarningEvery = std::chrono::seconds(60);
+
 // Task ids carry a random epoch so that a result computed for an earlier master at the same
 // endpoint can never be mistaken for one of ours.
 std::uint64_t random_task_epoch() {
@@ -28,7 +37,12 @@ std::uint64_t random_task_epoch() {
 
 MasterService::MasterService(const std::string& bind_endpoint, const v1::ServiceConfig& service,
                              const CurveServerSettings* curve)
-    : router_(context_, zmq::socket_type::router), handler_(service, random_task_epoch()) {
+    : router_(context_, zmq::socket_type::router),
+      handler_(service, random_task_epoch()),
+      keep_alive_period_(
+          std::max(std::chrono::milliseconds(1),
+                   std::chrono::duration_cast<std::chrono::milliseconds>(
+                       std::chrono::duration<double>(service.heartbeat_interval_s() / 4)))) {
   configure_socket(router_);
   router_.set(zmq::sockopt::router_mandatory, 1);
   if (curve != nullptr) zap_ = std::make_unique<ZapHandler>(context_, router_, *curve);
@@ -81,7 +95,18 @@ void MasterService::receive_one(const zmq::message_t& identity) {
   send_outgoing();
 }
 
+void MasterService::receive_pending() {
+  for (int i = 0; i < kMaxMessagesPerPoll; ++i) {
+    zmq::message_t identity;
+    if (!router_.recv(identity, zmq::recv_flags::dontwait)) break;
+    receive_one(identity);
+  }
+}
+
 void MasterService::poll_once(std::chrono::milliseconds max_wait) {
+  // What arrived while the master was busy first: housekeeping judges silences (expire), and the
+  // heartbeats waiting here are not silence.
+  receive_pending();
   housekeeping();  // dispatch what is queued before waiting for answers
   const auto deadline = handler_.scheduler().next_deadline();
   auto wait = max_wait;
@@ -96,12 +121,15 @@ void MasterService::poll_once(std::chrono::milliseconds max_wait) {
   } catch (const zmq::error_t& e) {
     if (e.num() != EINTR) throw;
   }
-  for (int i = 0; i < kMaxMessagesPerPoll; ++i) {
-    zmq::message_t identity;
-    if (!router_.recv(identity, zmq::recv_flags::dontwait)) break;
-    receive_one(identity);
-  }
+  receive_pending();
   housekeeping();
+}
+
+void MasterService::while_busy(const std::function<void()>& work) {
+  std::future<void> done = std::async(std::launch::async, work);
+  while (done.wait_for(keep_alive_period_) != std::future_status::ready)
+    poll_once(std::chrono::milliseconds(0));
+  done.get();
 }
 
 BatchOutcome MasterService::evaluate(const std::vector<std::string>& genomes,
@@ -110,6 +138,7 @@ BatchOutcome MasterService::evaluate(const std::vector<std::string>& genomes,
   handler_.begin_batch(served_hash_, genomes, expected_objectives_);
   bool interrupted = false;
   std::size_t reported = 0;
+  auto next_no_worker_warning = Clock::now() + kNoWorkerWarningAfter;
   while (handler_.batch_done() < handler_.batch_size()) {
     if (hooks.should_stop && hooks.should_stop()) {
       interrupted = true;
@@ -117,6 +146,18 @@ BatchOutcome MasterService::evaluate(const std::vector<std::string>& genomes,
     }
     if (hooks.tick) hooks.tick();
     poll_once(std::chrono::milliseconds(50));
+    const Scheduler& scheduler = handler_.scheduler();
+    const auto now = Clock::now();
+    if (scheduler.worker_count() > scheduler.quarantined_workers()) {
+      next_no_worker_warning = now + kNoWorkerWarningAfter;
+    } else if (now >= next_no_worker_warning) {
+      spdlog::warn(
+          "{} of this generation's {} tasks wait, and no worker can take them: {} connected, {} "
+          "quarantined. The master listens on {} (longjump-worker --connect {})",
+          handler_.batch_size() - handler_.batch_done(), handler_.batch_size(),
+          scheduler.worker_count(), scheduler.quarantined_workers(), endpoint_, endpoint_);
+      next_no_worker_warning = now + kNoWorkerWarningEvery;
+    }
     if (hooks.on_result && handler_.batch_done() != reported) {
       reported = handler_.batch_done();
       hooks.on_result(reported);

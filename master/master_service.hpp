@@ -42,6 +42,10 @@ class MasterService final : public BatchEvaluator {
   /// Evaluates `genomes` (packed) under the served config on whatever workers are connected. OK
   /// results must have the problem's objective count; one with another is dropped as malformed.
   BatchOutcome evaluate(const std::vector<std::string>& genomes, const BatchHooks& hooks) override;
+  /// Runs `work` on a thread of its own while this one answers heartbeats and Hellos (a worker
+  /// silent-judged after heartbeat_liveness intervals would otherwise reconnect, and the master
+  /// declare it dead, whenever the work outlasts them). `work` must not touch this service.
+  void while_busy(const std::function<void()>& work) override;
 
   /// Tells every registered worker the run is over.
   void shutdown_workers(const std::string& reason);
@@ -56,6 +60,8 @@ class MasterService final : public BatchEvaluator {
 
  private:
   void poll_once(std::chrono::milliseconds max_wait);
+  /// Reads what has arrived, without waiting (at most kMaxMessagesPerPoll messages).
+  void receive_pending();
   void receive_one(const zmq::message_t& identity);
   void housekeeping();
   void send_outgoing();
@@ -67,6 +73,7 @@ class MasterService final : public BatchEvaluator {
   std::vector<Outgoing> outgoing_;  // what the handler answered, sent after each message
   std::string served_hash_;         // serve_config's: what evaluate() runs
   std::size_t expected_objectives_ = 0;
+  std::chrono::milliseconds keep_alive_period_;  // while_busy's: a quarter heartbeat interval
 
   // Last: it watches router_, so it must stop before router_ closes.
   std::unique_ptr<ZapHandler> zap_;

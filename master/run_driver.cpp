@@ -370,11 +370,13 @@ class Run {
     }
     state_.in_progress.clear();
 
-    select_archive(evaluated);
-    bound_cache(evaluated);
-    record_history(to_dispatch.size() + reused, hits, new_failures, backups, elapsed());
-    ++state_.completed;
-    save_generation();
+    evaluator.while_busy([&] {  // the service answers heartbeats meanwhile
+      select_archive(evaluated);
+      bound_cache(evaluated);
+      record_history(to_dispatch.size() + reused, hits, new_failures, backups, elapsed());
+      ++state_.completed;
+      save_generation();
+    });
     write_service_facts(service, pool);
     publish_generation(service);  // once history.csv has its row
     if (options_.report_every != 0 && state_.completed % options_.report_every == 0 &&

@@ -175,6 +175,27 @@ TEST_F(Faults, AWorkerWaitingForItsMasterDoesNotSpin) {
       << worker->describe();
 }
 
+// A master that no worker reaches (the workers given a wrong address, say) does not wait in
+// silence: after 10 s it says how many tasks wait, that no worker is connected, and where it
+// listens.
+TEST_F(Faults, AMasterNoWorkerReachesSaysSoAndWhereItListens) {
+  RunSpec spec;
+  spec.local_workers = 0;
+  std::string endpoint;
+  auto master = start_bound_master(spec, dir() / "run", endpoint);
+  ASSERT_FALSE(HasFailure());
+  const std::string needle =
+      "20 of this generation's 20 tasks wait, and no worker can take them: "
+      "0 connected, 0 quarantined. The master listens on " +
+      endpoint;
+  EXPECT_TRUE(wait_until(
+      [&] { return master->stderr_text().find(needle) != std::string::npos || !master->running(); },
+      20s))
+      << master->describe();
+  master->signal(SIGINT);
+  EXPECT_TRUE(master->wait(20s).ok()) << master->describe();
+}
+
 TEST_F(Faults, GarbageFramesAreCountedAndDroppedWithoutHarm) {
   RunSpec spec;
   spec.seed = 41;
