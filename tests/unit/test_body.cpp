@@ -4,7 +4,10 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "common/config.hpp"
 #include "common/problem_info.hpp"
@@ -12,6 +15,7 @@
 #include "worker/sim/body_state.hpp"
 #include "worker/sim/deadline.hpp"
 #include "worker/sim/flight.hpp"
+#include "worker/sim/jump.hpp"
 #include "worker/sim/moving_peak.hpp"
 #include "worker/sim/multibody.hpp"
 
@@ -80,6 +84,28 @@ Integration integrate(const BodyModel& m, const Controls& controls, BodyState s,
   }
   r.state = std::move(s);
   return r;
+}
+
+// Objectives are mapped in one place (sim::objective_values), which never passes a non-finite
+// one as a result: the master would drop it as unusable and strike every worker that sent it.
+TEST(Body, ANonFiniteObjectiveIsAFailureNamingIt) {
+  Outcome landed;
+  landed.ok = true;
+  landed.touched = true;
+  landed.distance_m = 6.1;
+  landed.effort = 1.5;
+  landed.peak_joint_load_N = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<int> two = {v1::DISTANCE, v1::EFFORT},
+                         three = {v1::DISTANCE, v1::EFFORT, v1::JOINT_LOAD};
+  const ObjectiveValues ok = objective_values(landed, two);
+  ASSERT_TRUE(ok.ok()) << ok.error;
+  EXPECT_EQ(ok.values, (std::vector<double>{6.1, 1.5}));
+  const ObjectiveValues bad = objective_values(landed, three);
+  EXPECT_FALSE(bad.ok());
+  EXPECT_TRUE(bad.values.empty());
+  EXPECT_NE(bad.error.find("peak joint load objective is nan"), std::string::npos) << bad.error;
+  landed.effort = std::numeric_limits<double>::infinity();
+  EXPECT_NE(objective_values(landed, two).error.find("effort objective is inf"), std::string::npos);
 }
 
 TEST(Body, PresetModelIsComplete) {

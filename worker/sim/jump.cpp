@@ -1,5 +1,8 @@
 #include "worker/sim/jump.hpp"
 
+#include <cmath>
+#include <string>
+
 #include "common/config.hpp"
 #include "worker/sim/rft_landing.hpp"
 
@@ -29,7 +32,21 @@ ObjectiveValues objective_values(const Outcome& outcome, std::span<const int> ob
     out.error = kNoTouchdownReason;
     return out;
   }
-  for (const int o : objectives) out.values.push_back(objective_value(outcome, o));
+  for (const int o : objectives) {
+    const double value = objective_value(outcome, o);
+    // A status OK never carries a non-finite objective: the master would drop it as unusable
+    // and count it against every worker that computed it.
+    if (!std::isfinite(value)) {
+      out.values.clear();
+      out.error = std::string("the ") +
+                  (o == v1::DISTANCE ? "distance"
+                   : o == v1::EFFORT ? "effort"
+                                     : "peak joint load") +
+                  " objective is " + std::to_string(value) + ": the simulation diverged";
+      return out;
+    }
+    out.values.push_back(value);
+  }
   return out;
 }
 
