@@ -28,6 +28,7 @@
 #include "master/checkpoint_store.hpp"
 #include "master/curve_server.hpp"
 #include "master/keygen_command.hpp"
+#include "master/output_lock.hpp"
 #include "master/report/report.hpp"
 #include "master/report/run_record.hpp"
 #include "master/run_driver.hpp"
@@ -186,6 +187,13 @@ int main(int argc, char** argv) {
       longjump::report::ReportOptions options;
       options.jobs = report_jobs;
       options.stop = &longjump::install_stop_signals();
+      if (!std::filesystem::is_directory(report_dir))
+        throw longjump::RunError(report_dir + " is not a directory (a run's --out)");
+      // A live run rewrites report.html and solutions/ itself: one writer at a time.
+      const longjump::OutputLock lock(
+          report_dir,
+          "its report.html is rewritten as it runs (--report-every) and in full at its end; run "
+          "report after it ends");
       const auto summary = longjump::report::write_report(report_dir, options);
       if (summary.solutions.empty()) {
         std::printf("report: %s (no solution to simulate)\n", summary.file.c_str());

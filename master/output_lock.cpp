@@ -31,7 +31,7 @@ std::string holder_of(int fd) {
 
 }  // namespace
 
-OutputLock::OutputLock(const std::filesystem::path& dir) {
+OutputLock::OutputLock(const std::filesystem::path& dir, const char* advice) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw RunError("cannot create " + dir.string() + ": " + ec.message());
@@ -48,7 +48,7 @@ OutputLock::OutputLock(const std::filesystem::path& dir) {
     if (held) {
       throw RunError(dir.string() + " is in use by another longjump-master" +
                      (pid.empty() ? std::string() : " (pid " + pid + ")") + ", which holds " +
-                     file.string() + "; wait for it to end, or choose another --out");
+                     file.string() + "; " + advice);
     }
     throw RunError("cannot lock " + file.string() + ": " + std::strerror(error));
   }

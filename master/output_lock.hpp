@@ -9,7 +9,8 @@
 // crash leaves nothing to clean up; a record lock is not inherited by local workers (fork), and
 // the descriptor is close-on-exec. Record locks also hold on NFS, where shared run directories
 // of a cluster often live. Nothing else in the master may open DIR/.lock: closing any descriptor
-// of the file would release the lock.
+// of the file would release the lock. `longjump-master report DIR` takes it too: it rewrites
+// report.html and solutions/, which a live run writes as well.
 #pragma once
 
 #include <filesystem>
@@ -18,9 +19,10 @@ namespace longjump {
 
 class OutputLock {
  public:
-  /// Creates `dir` if need be and takes its lock, or throws RunError naming the directory and,
-  /// where it can read it, the process that holds it.
-  explicit OutputLock(const std::filesystem::path& dir);
+  /// Creates `dir` if need be and takes its lock, or throws RunError naming the directory,
+  /// where it can read it the process that holds it, and `advice`.
+  explicit OutputLock(const std::filesystem::path& dir,
+                      const char* advice = "wait for it to end, or choose another --out");
   ~OutputLock();
   OutputLock(const OutputLock&) = delete;
   OutputLock& operator=(const OutputLock&) = delete;

@@ -217,6 +217,31 @@ fs::path chromium_binary() {
 // it: its simulations are killed and waited for, it says it was interrupted, and it exits at
 // once rather than when every landing has been simulated. On a copy of the run, which the other
 // tests read.
+// `report DIR` while a run is writing DIR (its light report, its outputs) is refused, naming the
+// run's process, and changes nothing there: the two would write the same report.html and
+// solutions/. (Found by review: report removed solutions/ and shared the master's temporary file.)
+TEST_F(ReportTest, TheCommandIsRefusedOnTheDirectoryOfALiveRun) {
+  RunSpec spec;
+  spec.local_workers = 0;  // the run waits for workers, holding its directory
+  std::string endpoint;
+  const fs::path out = dir() / "live";
+  auto master = start_bound_master(spec, out, endpoint);
+  ASSERT_FALSE(HasFailure());
+  const auto before = snapshot_tree(out);
+  auto report = start_master("report", {"report", out.string()});
+  report->wait(30s);
+  EXPECT_EQ(report->status().code, 2) << report->describe();
+  for (const std::string& needle :
+       {"in use by another longjump-master (pid " + std::to_string(master->pid()) + ")",
+        std::string("run report after it ends")}) {
+    EXPECT_NE(report->stderr_text().find(needle), std::string::npos)
+        << needle << ": " << report->describe();
+  }
+  EXPECT_TRUE(snapshot_tree(out) == before) << "a refused report changed files in " << out;
+  master->signal(SIGINT);
+  EXPECT_TRUE(master->wait(20s).ok()) << master->describe();
+}
+
 TEST_F(ReportTest, AnInterruptedReportKillsItsSimulationsAndSaysSo) {
   ASSERT_TRUE(fs::exists(kRun / "archive.csv")) << "no run in " << kRun << " (ReportRun first)";
   const fs::path copy = dir() / "run";
