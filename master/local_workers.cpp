@@ -100,9 +100,17 @@ void LocalWorkerPool::supervise() {
       pids_[i] = 0;
     }
     if (pids_[i] == 0 && now >= next_restart_allowed_) {
-      pids_[i] = spawn_one();
-      started_[i] = now;
-      ++restarts_;
+      // A restart that fails (no process or memory to spare for a moment, the binary replaced
+      // under the run) is tried again later: the run goes on with the workers it has.
+      try {
+        pids_[i] = spawn_one();
+        started_[i] = now;
+        ++restarts_;
+      } catch (const std::exception& e) {
+        restart_backoff_ = std::min(restart_backoff_ * 2, kMaxRestartBackoff);
+        next_restart_allowed_ = now + restart_backoff_;
+        spdlog::warn("{}; trying again in {} ms", e.what(), restart_backoff_.count());
+      }
     }
   }
 }

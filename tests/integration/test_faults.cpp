@@ -86,6 +86,55 @@ TEST_F(Faults, LocalWorkerKilledMidTaskIsReplacedAndResultsAreIdentical) {
   expect_same_results(expected, out);
 }
 
+// A local worker that cannot be restarted for a while (here its binary made unexecutable, as a
+// failing posix_spawn would be for want of processes or memory) does not end the run: the
+// master warns, goes on with the worker it has, and restarts it once it can. (Before, the
+// spawn's error ended the run with exit 2.)
+TEST_F(Faults, ALocalWorkerThatCannotBeRestartedForAWhileDoesNotEndTheRun) {
+  RunSpec spec;
+  spec.seed = 23;
+  spec.generations = 30;
+  spec.delay_ms = 30;
+  spec.local_workers = 2;
+  RunSpec reference = spec;
+  reference.delay_ms = 0;
+  const fs::path expected = reference_run("reference", reference);
+  ASSERT_FALSE(HasFailure());
+  // The master starts the worker beside it: a copy of both, whose worker can be taken away.
+  const fs::path bin = dir() / "bin";
+  fs::create_directories(bin);
+  fs::copy_file(master_binary(), bin / "longjump-master");
+  fs::copy_file(worker_binary(), bin / "longjump-worker");
+  const fs::path out = dir() / "run";
+  auto master = start(bin / "longjump-master", "run", spec.args(out));
+  ASSERT_TRUE(wait_for_generation(*master, 3)) << master->describe();
+  std::vector<pid_t> workers;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        workers = children_of(master->pid(), "longjump-worke");
+        return workers.size() == 2;
+      },
+      15s))
+      << master->describe();
+  fs::permissions(bin / "longjump-worker", fs::perms::owner_read | fs::perms::owner_write);
+  ASSERT_EQ(::kill(workers.front(), SIGKILL), 0);
+  EXPECT_TRUE(wait_until(
+      [&] {
+        const std::string err = master->stderr_text();
+        return (err.find("cannot start") != std::string::npos &&
+                err.find("trying again in") != std::string::npos) ||
+               !master->running();
+      },
+      15s))
+      << master->describe();
+  ASSERT_TRUE(master->running()) << "the run ended: " << master->describe();
+  fs::permissions(bin / "longjump-worker", fs::perms::owner_all);
+  ASSERT_TRUE(master->wait(90s).ok()) << master->describe();
+  EXPECT_GE(service_counter(master->stderr_text(), "workers joined").value_or(0), 3u)
+      << master->describe();
+  expect_same_results(expected, out);
+}
+
 TEST_F(Faults, RemoteWorkersJoiningLateServeTheRunAndExitOnShutdown) {
   RunSpec spec;
   spec.seed = 31;
