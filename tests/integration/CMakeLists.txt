@@ -69,7 +69,8 @@ add_dependencies(test_integration_report longjump-master longjump-worker)
 foreach(case ARunWritesALightReportDuringTheRunAndTheFullOneAtItsEnd
              CommandWritesEveryFigureAndTheSolutionsReproduceTheArchive
              HeadlessChromiumRendersEveryFigureAndTheScreenshotIsNotBlank
-             AnInterruptedReportKillsItsSimulationsAndSaysSo)
+             AnInterruptedReportKillsItsSimulationsAndSaysSo
+             TheCommandIsRefusedOnTheDirectoryOfALiveRun)
   add_test(NAME ReportTest.${case} COMMAND test_integration_report --gtest_filter=ReportTest.${case})
   set_tests_properties(ReportTest.${case} PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION
     "\\[  SKIPPED \\]")
