@@ -208,18 +208,20 @@ std::string wrong_version_hello() {
 }
 
 // A worker started before its master (compose and Kubernetes start them in any order), or whose
-// master is gone, waits for it without spinning: over 5 s of connection attempts to a port
+// master is gone, waits for it without spinning: over 4 s of connection attempts to a port
 // nothing listens on it uses a fraction of a core's second. (Before its Welcome it polled with a
 // zero timeout, waiting for a heartbeat not yet due: 40 % of a core.)
 TEST_F(Faults, AWorkerWaitingForItsMasterDoesNotSpin) {
   const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(free_tcp_port());
   auto worker = start_remote_worker("waiting", endpoint);
-  std::this_thread::sleep_for(5s);
+  std::this_thread::sleep_for(1s);  // past its start (a sanitized build's takes a while)
+  const auto started_s = cpu_time_s(worker->pid());
+  std::this_thread::sleep_for(4s);
   ASSERT_TRUE(worker->running()) << worker->describe();
   const auto cpu_s = cpu_time_s(worker->pid());
-  ASSERT_TRUE(cpu_s.has_value()) << worker->describe();
-  EXPECT_LT(*cpu_s, 0.5) << "the waiting worker used " << *cpu_s
-                         << " s of CPU in 5 s: " << worker->describe();
+  ASSERT_TRUE(started_s.has_value() && cpu_s.has_value()) << worker->describe();
+  EXPECT_LT(*cpu_s - *started_s, 0.4) << "the waiting worker used " << *cpu_s - *started_s
+                                      << " s of CPU in 4 s: " << worker->describe();
   EXPECT_NE(worker->stderr_text().find("not answering; reconnecting"), std::string::npos)
       << worker->describe();
 }
