@@ -179,17 +179,18 @@ TEST_F(Stalls, AnEvaluationThatNeverReturnsLosesItsTaskAtTheLeaseWhileHeartbeats
 
 // The master's own computing between generations (SPEA2's selection of population + archive,
 // the checkpoint, the outputs) outlasting the heartbeats' liveness costs no worker: the service
-// answers heartbeats while it runs (MasterService::while_busy). Population 3000 (archive as
-// large) against a liveness of 4 x 0.1 s: before, both workers timed their master out and
-// reconnected and the master declared both dead (2 lost, 4 reconnects in 3 generations).
+// answers heartbeats while it runs (MasterService::while_busy). Population 1500 (archive as
+// large) against a liveness of 4 x 0.05 s: before, both workers timed their master out and
+// reconnected and the master declared both dead (2 lost, 4 reconnects in 3 generations). (Not
+// larger: a sanitized debug build selects many times slower.)
 TEST_F(Stalls, WorkersOutliveASelectionLongerThanTheirHeartbeatsLiveness) {
   RunSpec spec;
   spec.seed = 91;
-  spec.population = 3000;
+  spec.population = 1500;
   spec.generations = 3;
   spec.local_workers = 2;
   const fs::path file = dir() / "service.textproto";
-  write_file(file, "service { heartbeat_interval_s: 0.1 heartbeat_liveness: 4 }\n");
+  write_file(file, "service { heartbeat_interval_s: 0.05 heartbeat_liveness: 4 }\n");
   spec.extra = {"--config", file.string()};
   auto master = run_master("run", spec.args(dir() / "run"), 120s);
   ASSERT_TRUE(master->status().ok()) << master->describe();
