@@ -37,8 +37,11 @@ on_usr1() {
 }
 trap on_usr1 USR1
 
-# In the background, so that bash runs the trap at once instead of after srun returns.
-srun --kill-on-bad-exit=0 "$LONGJUMP_HOME/deploy/slurm/task.sh" "$@" &
+# In the background, so that bash runs the trap at once instead of after srun returns. Each task
+# gets its --cpus-per-task again: srun of Slurm 22.05 (Debian 12's) does not inherit sbatch's
+# (srun(1), --cpus-per-task), and a worker runs that many evaluations at once (--slots).
+srun --kill-on-bad-exit=0 --cpus-per-task="${SLURM_CPUS_PER_TASK:-1}" \
+  "$LONGJUMP_HOME/deploy/slurm/task.sh" "$@" &
 srun_pid=$!
 # shellcheck source=SCRIPTDIR/wait_for_exit.sh
 source "$LONGJUMP_HOME/deploy/slurm/wait_for_exit.sh"

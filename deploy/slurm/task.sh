@@ -56,6 +56,20 @@ until [ -s "$endpoint_file" ]; do
   sleep 2
   waited=$((waited + 2))
 done
+# The master task removes the endpoint once its master has ended, however it ended (done,
+# checkpointed, crashed, refused): this worker then stops too, rather than retrying its
+# connection, and holding the job's CPUs, until the time limit. (A master that ends cleanly also
+# sends Shutdown; one that crashed cannot.)
+(
+  while [ -e "$endpoint_file" ]; do sleep 5; done
+  echo "longjump worker: $endpoint_file is gone (the master has ended): stopping" >&2
+  kill -TERM $$ 2>/dev/null || true
+) &
+watcher=$!
+status=0
 run_forwarding "$LONGJUMP_BIN/longjump-worker" --connect "tcp://$(cat "$endpoint_file")" \
   --slots "${SLURM_CPUS_PER_TASK:-1}" \
-  --curve-server-key "$curve/master/public.key" --curve-secret-key "$curve/worker/secret.key"
+  --curve-server-key "$curve/master/public.key" --curve-secret-key "$curve/worker/secret.key" ||
+  status=$?
+kill "$watcher" 2>/dev/null || true
+exit "$status"

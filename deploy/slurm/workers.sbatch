@@ -18,4 +18,5 @@ export LONGJUMP_HOME=${LONGJUMP_HOME:-${SLURM_SUBMIT_DIR:-$PWD}}
 export LONGJUMP_BIN=${LONGJUMP_BIN:-$LONGJUMP_HOME/build/bin}
 : "${LONGJUMP_OUT:?set LONGJUMP_OUT to the run directory of the master}"
 export LONGJUMP_OUT
-exec srun "$LONGJUMP_HOME/deploy/slurm/task.sh" --worker
+# --cpus-per-task again: srun of Slurm 22.05 does not inherit sbatch's (srun(1)).
+exec srun --cpus-per-task="${SLURM_CPUS_PER_TASK:-1}" "$LONGJUMP_HOME/deploy/slurm/task.sh" --worker

@@ -58,4 +58,23 @@ wait "$master" || fail "the resumed master failed"
 grep -q "resuming from" "$tmp/master.log" || fail "the second master did not resume"
 grep -q "done: 60 generations" "$tmp/master.log" || fail "the resumed run did not finish"
 [ "$(cat "$curve"/*/secret.key)" = "$keys_before" ] || fail "the restart made new keys"
+
+# A master that crashes (SIGKILL) cannot send Shutdown: its task removes the endpoint, and the
+# worker tasks then stop within seconds instead of retrying until the job's time limit.
+export LONGJUMP_OUT=$tmp/crashed
+mkdir -p "$LONGJUMP_OUT"
+SLURM_PROCID=0 "$task" "${run[@]}" --benchmark-delay-ms 5 >"$tmp/master.log" 2>&1 &
+master=$!
+SLURM_PROCID=1 "$task" >"$tmp/worker1.log" 2>&1 &
+w1=$!
+wait_for 60 reached || fail "the third master did not reach generation 5"
+pkill -KILL -P "$master" -x longjump-master || fail "no longjump-master under the master task"
+status=0
+wait "$master" || status=$?
+[ "$status" -ne 0 ] || fail "the master task of a killed master exited 0"
+[ ! -e "$LONGJUMP_OUT/endpoint" ] || fail "the endpoint file outlived the killed master"
+wait_for 30 bash -c "! kill -0 $w1 2>/dev/null" ||
+  fail "the worker task still runs 30 s after its master was killed"
+grep -q "is gone (the master has ended): stopping" "$tmp/worker1.log" ||
+  fail "the worker task did not say why it stopped"
 echo "slurm tasks: ok"
