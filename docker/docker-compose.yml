@@ -74,8 +74,11 @@ services:
     depends_on:
       master: {condition: service_started}
       keys: {condition: service_completed_successfully}
-    # A master that checkpoints tells its workers to exit (0); they come back for the next one.
-    restart: unless-stopped
+    # A worker that fails (a crash, an OOM kill) is restarted. The master's Shutdown ends it with
+    # exit 0, at the end of the run and when the master checkpoints (`stop`; `up` starts them
+    # all again), and it stays down, so that `up` returns when the run is done. A master that
+    # crashed sends none: its workers wait for it to come back.
+    restart: on-failure
     stop_signal: SIGTERM       # finishes the running evaluation, then exits
     stop_grace_period: 60s     # one long-jump evaluation takes about 12 s
 volumes:

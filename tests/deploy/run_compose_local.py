@@ -241,8 +241,14 @@ try:
     wait_until("the restarted master to finish", restarted_and_finished, 120, everyone)
     if master.process.returncode != 0:
         fail(f"the restarted master exited {master.process.returncode}", [master.log])
+    # The run is over: its Shutdown ends every worker (exit 0) and their restart policy leaves
+    # them down, so that `up` returns. (`unless-stopped` restarted them, to retry a master that
+    # would not come back, until someone ran `down`.)
+    wait_until("the workers to end with the run and stay down",
+               lambda: all(w.process.poll() is not None for w in workers), 60, workers)
     for w in workers:
-        w.stop()
+        if w.last_exit != 0:
+            fail(f"a worker exited {w.last_exit} at the end of the run", [w.log])
 
     with open(master.log, encoding="utf-8") as f:
         runs = f.read().split("--- start ")
