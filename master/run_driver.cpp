@@ -164,6 +164,7 @@ class Run {
   // whoever evaluates: `service` and `pool` are null when the evaluation is in process.
   int lifecycle(BatchEvaluator& evaluator, MasterService* service, LocalWorkerPool* pool) {
     const auto started = Clock::now();
+    const bool complete_at_start = state_.completed >= config_.generations();
     const double elapsed_before = state_.history.empty() ? 0.0 : state_.history.back().elapsed_s();
     const auto elapsed = [&] {
       return elapsed_before + std::chrono::duration<double>(Clock::now() - started).count();
@@ -208,8 +209,18 @@ class Run {
                     options_.out_dir.string(), (options_.out_dir / "archive.csv").string(),
                     (options_.out_dir / "history.csv").string(),
                     (options_.out_dir / "failures.csv").string()));
-    // After the workers have gone, so that the re-simulations have the machine's cores.
-    write_report(false);
+    // After the workers have gone, so that the re-simulations have the machine's cores. A run
+    // already complete when this master started (a restarted container, the command run again)
+    // keeps its full report: its archive is the same, and so would be the report.
+    if (complete_at_start &&
+        report::holds_full_report(options_.out_dir, state_.completed, config_.generations())) {
+      say(
+          fmt::format("report: {} (kept: the run was already complete; `longjump-master report "
+                      "{}` writes it again)\n",
+                      (options_.out_dir / "report.html").string(), options_.out_dir.string()));
+    } else {
+      write_report(false);
+    }
     return 0;
   }
 

@@ -327,8 +327,8 @@ std::string report_html(const PageInput& in) {
          "solutions re-simulated, when it ends; <code>longjump-master report DIR</code> writes it "
          "at any time.</p>\n";
   } else {
-    s += "<p id=\"kind\" class=\"caption\">The full report after generation " +
-         std::to_string(generation) + " of " + std::to_string(run.config.generations()) +
+    s += "<p id=\"kind\" class=\"caption\">" +
+         full_report_caption(generation, run.config.generations()) +
          ". The selected solutions were simulated again by <code>longjump-worker simulate</code> "
          "under the run's config.textproto: evaluation is deterministic, so each must give the "
          "archive's objectives bit for bit.</p>\n";
@@ -354,6 +354,11 @@ std::string report_html(const PageInput& in) {
   s +=
       "<script>//<![CDATA[\n" + std::string(report_script()) + "//]]></script>\n</body>\n</html>\n";
   return s;
+}
+
+std::string full_report_caption(std::size_t generation, std::size_t generations) {
+  return "The full report after generation " + std::to_string(generation) + " of " +
+         std::to_string(generations);
 }
 
 }  // namespace longjump::report

@@ -44,4 +44,8 @@ std::vector<std::string> lower_limb_muscles(const RunConfig& config);
 
 std::string report_html(const PageInput& input);
 
+/// The words a full report's page begins with after `generation` of `generations` (what
+/// holds_full_report looks for).
+std::string full_report_caption(std::size_t generation, std::size_t generations);
+
 }  // namespace longjump::report

@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include "master/checkpoint_store.hpp"
 #include "master/local_workers.hpp"
@@ -109,6 +111,15 @@ ReportSummary write_report(const fs::path& dir, const ReportOptions& options) {
   summary.file = dir / "report.html";
   write_file_atomically(summary.file, report_html(input));
   return summary;
+}
+
+bool holds_full_report(const fs::path& dir, std::size_t generation, std::size_t generations) {
+  std::ifstream in(dir / "report.html");
+  if (!in) return false;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str().find(">" + full_report_caption(generation, generations) + ".") !=
+         std::string::npos;
 }
 
 }  // namespace longjump::report

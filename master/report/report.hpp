@@ -34,4 +34,10 @@ struct ReportSummary {
 /// reported in its section and in `mismatches`, with a warning logged naming it.
 ReportSummary write_report(const std::filesystem::path& dir, const ReportOptions& options);
 
+/// Whether DIR/report.html is the full report after `generation` of `generations`: a run that
+/// was complete before its master started (a restarted container, a command run again) keeps it
+/// rather than simulating its solutions again.
+bool holds_full_report(const std::filesystem::path& dir, std::size_t generation,
+                       std::size_t generations);
+
 }  // namespace longjump::report

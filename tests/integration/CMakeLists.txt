@@ -70,7 +70,8 @@ foreach(case ARunWritesALightReportDuringTheRunAndTheFullOneAtItsEnd
              CommandWritesEveryFigureAndTheSolutionsReproduceTheArchive
              HeadlessChromiumRendersEveryFigureAndTheScreenshotIsNotBlank
              AnInterruptedReportKillsItsSimulationsAndSaysSo
-             TheCommandIsRefusedOnTheDirectoryOfALiveRun)
+             TheCommandIsRefusedOnTheDirectoryOfALiveRun
+             ACompleteRunStartedAgainKeepsItsFullReport)
   add_test(NAME ReportTest.${case} COMMAND test_integration_report --gtest_filter=ReportTest.${case})
   set_tests_properties(ReportTest.${case} PROPERTIES LABELS integration SKIP_REGULAR_EXPRESSION
     "\\[  SKIPPED \\]")

@@ -242,6 +242,34 @@ TEST_F(ReportTest, TheCommandIsRefusedOnTheDirectoryOfALiveRun) {
   EXPECT_TRUE(master->wait(20s).ok()) << master->describe();
 }
 
+// A run already complete when its master starts (a container restarted after the run's end, the
+// command run again) keeps its full report rather than simulating its solutions again; one that
+// extends the run writes a new one.
+TEST_F(ReportTest, ACompleteRunStartedAgainKeepsItsFullReport) {
+  const fs::path out = dir() / "run";
+  const std::vector<std::string> args = {
+      "--preset",        "zdt1", "--population",       "10", "--out", out.string(),
+      "--local-workers", "1",    "--resume-if-present"};
+  std::vector<std::string> first = args;
+  first.insert(first.end(), {"--generations", "3"});
+  ASSERT_TRUE(run_master("first", first)->status().ok());
+  const std::string report = read_file(out / "report.html");
+  const auto written = fs::last_write_time(out / "report.html");
+  auto again = run_master("again", first);
+  ASSERT_TRUE(again->status().ok()) << again->describe();
+  EXPECT_NE(again->stdout_text().find("(kept: the run was already complete"), std::string::npos)
+      << again->describe();
+  EXPECT_EQ(fs::last_write_time(out / "report.html"), written);
+  EXPECT_EQ(read_file(out / "report.html"), report);
+  std::vector<std::string> longer = args;
+  longer.insert(longer.end(), {"--generations", "4"});
+  auto extended = run_master("extended", longer);
+  ASSERT_TRUE(extended->status().ok()) << extended->describe();
+  EXPECT_EQ(extended->stdout_text().find("(kept:"), std::string::npos) << extended->describe();
+  EXPECT_NE(read_file(out / "report.html").find("The full report after generation 4 of 4."),
+            std::string::npos);
+}
+
 TEST_F(ReportTest, AnInterruptedReportKillsItsSimulationsAndSaysSo) {
   ASSERT_TRUE(fs::exists(kRun / "archive.csv")) << "no run in " << kRun << " (ReportRun first)";
   const fs::path copy = dir() / "run";
