@@ -47,14 +47,8 @@ srun_pid=$!
 source "$LONGJUMP_HOME/deploy/slurm/wait_for_exit.sh"
 wait_for_exit "$srun_pid" && status=0 || status=$?
 
-# Complete: history.csv has a row for each of the config's generations. (Not archive.csv: the
-# master rewrites it after every generation, so it is there from the first one on.)
-run_complete() {
-  local wanted rows
-  wanted=$(sed -n 's/^generations: *//p' "$LONGJUMP_OUT/config.textproto" 2>/dev/null)
-  rows=$(($(wc -l <"$LONGJUMP_OUT/history.csv" 2>/dev/null || echo 1) - 1))
-  [ -n "$wanted" ] && [ "$rows" -ge "$wanted" ]
-}
+# shellcheck source=SCRIPTDIR/run_complete.sh
+source "$LONGJUMP_HOME/deploy/slurm/run_complete.sh"
 
 if [ "$time_is_up" -eq 1 ] && ! run_complete; then
   echo "longjump: requeueing job $SLURM_JOB_ID to continue $LONGJUMP_OUT"

@@ -16,13 +16,18 @@ port=${LONGJUMP_PORT:-5555}
 curve=${LONGJUMP_CURVE_DIR:-$LONGJUMP_OUT/curve}
 # shellcheck source=SCRIPTDIR/wait_for_exit.sh
 source "$(dirname "${BASH_SOURCE[0]}")/wait_for_exit.sh"
+# shellcheck source=SCRIPTDIR/run_complete.sh
+source "$(dirname "${BASH_SOURCE[0]}")/run_complete.sh"
 
-# Runs "$@" in the background and passes SIGTERM/SIGINT on: this shell is the task Slurm
-# signals, and it must outlive the program to clean up after it.
+# Runs "$@" in the background and passes SIGTERM/SIGINT on (and sets `stopping`): this shell is
+# the task Slurm signals, and it must outlive the program to clean up after it. USR1 (the
+# endpoint watcher below: the master has ended) stops the program without `stopping`.
+stopping=0
 run_forwarding() {
   "$@" &
   local pid=$! status=0
-  trap 'kill -TERM "$pid" 2>/dev/null || true' TERM INT
+  trap 'stopping=1; kill -TERM "$pid" 2>/dev/null || true' TERM INT
+  trap 'kill -TERM "$pid" 2>/dev/null || true' USR1
   wait_for_exit "$pid" && status=0 || status=$?
   return "$status"
 }
@@ -47,29 +52,52 @@ if [ "${1:-}" != "--worker" ] && [ "${SLURM_PROCID:-0}" -eq 0 ]; then
   exit "$status"
 fi
 
-waited=0
-until [ -s "$endpoint_file" ]; do
-  if [ "$waited" -ge "${LONGJUMP_WAIT_S:-600}" ]; then
-    echo "longjump worker: no master endpoint in $endpoint_file after $waited s" >&2
-    exit 1
-  fi
-  sleep 2
-  waited=$((waited + 2))
-done
-# The master task removes the endpoint once its master has ended, however it ended (done,
-# checkpointed, crashed, refused): this worker then stops too, rather than retrying its
-# connection, and holding the job's CPUs, until the time limit. (A master that ends cleanly also
-# sends Shutdown; one that crashed cannot.)
-(
-  while [ -e "$endpoint_file" ]; do sleep 5; done
-  echo "longjump worker: $endpoint_file is gone (the master has ended): stopping" >&2
-  kill -TERM $$ 2>/dev/null || true
-) &
-watcher=$!
+# Waits (up to LONGJUMP_WAIT_S, 600 s) for the master's endpoint; false if none came.
+wait_for_endpoint() {
+  local waited=0
+  until [ -s "$endpoint_file" ]; do
+    if [ "$waited" -ge "${LONGJUMP_WAIT_S:-600}" ]; then
+      echo "longjump worker: no master endpoint in $endpoint_file after $waited s" >&2
+      return 1
+    fi
+    sleep 2
+    waited=$((waited + 2))
+  done
+}
+
+# One worker for the master of the endpoint file. The master task removes the file once its
+# master has ended, however it ended (done, checkpointed, crashed, refused): the worker then
+# stops too, rather than retrying its connection, and holding the job's CPUs, until the time
+# limit. (A master that ends cleanly also sends Shutdown; one that crashed cannot.)
+serve() {
+  (
+    while [ -e "$endpoint_file" ]; do sleep 5; done
+    echo "longjump worker: $endpoint_file is gone (the master has ended): stopping" >&2
+    kill -USR1 $$ 2>/dev/null || true
+  ) &
+  local watcher=$! status=0
+  run_forwarding "$LONGJUMP_BIN/longjump-worker" --connect "tcp://$(cat "$endpoint_file")" \
+    --slots "${SLURM_CPUS_PER_TASK:-1}" \
+    --curve-server-key "$curve/master/public.key" --curve-secret-key "$curve/worker/secret.key" ||
+    status=$?
+  kill "$watcher" 2>/dev/null || true
+  return "$status"
+}
+
+if [ "${1:-}" = "--worker" ]; then
+  # A worker of workers.sbatch outlives its master's checkpoints: the run's job is requeued at
+  # its time limit and its master comes back with a new endpoint, which this worker waits for
+  # and serves, until the run is complete or this task is stopped (its own time limit).
+  while :; do
+    wait_for_endpoint || exit 1
+    status=0
+    serve || status=$?
+    if [ "$status" -ne 0 ] || [ "$stopping" -eq 1 ] || run_complete; then exit "$status"; fi
+    echo "longjump worker: the master stopped before the end of the run: waiting for its return" >&2
+  done
+fi
+# A worker task of the run's own job ends with its master: the requeued job starts its own.
+wait_for_endpoint || exit 1
 status=0
-run_forwarding "$LONGJUMP_BIN/longjump-worker" --connect "tcp://$(cat "$endpoint_file")" \
-  --slots "${SLURM_CPUS_PER_TASK:-1}" \
-  --curve-server-key "$curve/master/public.key" --curve-secret-key "$curve/worker/secret.key" ||
-  status=$?
-kill "$watcher" 2>/dev/null || true
+serve || status=$?
 exit "$status"

@@ -4,8 +4,10 @@
 # run's CURVE keys (LONGJUMP_OUT/curve, made by the master's task).
 #   LONGJUMP_OUT=results/slurm-1234 sbatch --array=1-8 deploy/slurm/workers.sbatch
 # LONGJUMP_OUT must be the master's run directory (on the shared filesystem); submit from the
-# repository root, or set LONGJUMP_HOME and LONGJUMP_BIN. A worker leaves when the master ends
-# the run, and on its own time limit (SIGTERM: it finishes its evaluations first).
+# repository root, or set LONGJUMP_HOME and LONGJUMP_BIN. A worker outlives the master's
+# checkpoints (the run's job requeued at its time limit: it waits up to LONGJUMP_WAIT_S, 600 s,
+# for the master's return), and leaves when the run is complete, or on its own time limit
+# (SIGTERM: it finishes its evaluations first).
 #SBATCH --job-name=longjump-workers
 #SBATCH --array=1-4
 #SBATCH --ntasks=1

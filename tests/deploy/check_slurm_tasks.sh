@@ -33,13 +33,18 @@ master=$!
 wait_for 5 test -s "$LONGJUMP_OUT/endpoint" || fail "no endpoint file"
 grep -qx "$(hostname):$LONGJUMP_PORT" "$LONGJUMP_OUT/endpoint" || fail "endpoint is not host:port"
 wait_for 60 reached || fail "the master did not reach generation 5"
-kill -TERM "$master" "$w1" "$w2"
+# The job's time limit: its tasks get SIGTERM (not the workers.sbatch worker, w2: its own job).
+kill -TERM "$master" "$w1"
 status=0
 wait "$master" || status=$?
 [ "$status" -eq 0 ] || fail "the master task exited $status after SIGTERM"
 grep -q "interrupted after" "$tmp/master.log" || fail "the master did not checkpoint"
 [ ! -e "$LONGJUMP_OUT/endpoint" ] || fail "the endpoint file outlived the master"
-wait "$w1" "$w2" || fail "a worker task failed"
+wait "$w1" || fail "a worker task failed"
+# The workers.sbatch worker waits for the requeued job's master.
+wait_for 15 grep -q "waiting for its return" "$tmp/worker2.log" ||
+  fail "the --worker task did not wait for its master's return"
+kill -0 "$w2" 2>/dev/null || fail "the --worker task ended with its master's checkpoint"
 curve=$LONGJUMP_OUT/curve
 grep -q "CURVE: this endpoint is encrypted; 1 worker keys are authorized" "$tmp/master.log" ||
   fail "the master did not run with CURVE"
@@ -58,6 +63,11 @@ wait "$master" || fail "the resumed master failed"
 grep -q "resuming from" "$tmp/master.log" || fail "the second master did not resume"
 grep -q "done: 60 generations" "$tmp/master.log" || fail "the resumed run did not finish"
 [ "$(cat "$curve"/*/secret.key)" = "$keys_before" ] || fail "the restart made new keys"
+# The workers.sbatch worker served the resumed master and ends with the complete run.
+wait_for 30 bash -c "! kill -0 $w2 2>/dev/null" || fail "the --worker task outlived the run"
+wait "$w2" || fail "the --worker task failed"
+[ "$(grep -c "joined master" "$tmp/worker2.log")" -ge 2 ] ||
+  fail "the --worker task did not serve the resumed master"
 
 # A master that crashes (SIGKILL) cannot send Shutdown: its task removes the endpoint, and the
 # worker tasks then stop within seconds instead of retrying until the job's time limit.
