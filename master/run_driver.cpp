@@ -209,6 +209,9 @@ class Run {
                     options_.out_dir.string(), (options_.out_dir / "archive.csv").string(),
                     (options_.out_dir / "history.csv").string(),
                     (options_.out_dir / "failures.csv").string()));
+    // The loop has ended: from here /healthz stays healthy through the report's re-simulations,
+    // which publish nothing.
+    metrics_board_.finishing("writing the report");
     // After the workers have gone, so that the re-simulations have the machine's cores. A run
     // already complete when this master started (a restarted container, the command run again)
     // keeps its full report: its archive is the same, and so would be the report.

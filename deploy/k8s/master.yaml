@@ -92,11 +92,16 @@ spec:
             exec:
               command: [/usr/local/bin/longjump-healthcheck]
             periodSeconds: 10
+          # Alive: its event loop turns (GET /healthz answers 503 once it has not published for
+          # a minute: a stuck master, whose ZeroMQ port would still accept connections). It
+          # stays 200 while the finished run re-simulates its report.
           livenessProbe:
-            tcpSocket:
-              port: zmq
+            httpGet:
+              path: /healthz
+              port: metrics
             initialDelaySeconds: 20
             periodSeconds: 30
+            failureThreshold: 3
           securityContext:
             allowPrivilegeEscalation: false
             readOnlyRootFilesystem: true

@@ -1,5 +1,6 @@
 #include "master/metrics/server.hpp"
 
+#include <fmt/format.h>
 #include <httplib.h>
 #include <netdb.h>
 #include <pthread.h>
@@ -30,6 +31,17 @@ std::string allowed_text() {
   return "allowed: HOST:PORT, the address to listen on and a port from 0 to " +
          std::to_string(kMaxPort) +
          ", 0 for any free one: e.g. 127.0.0.1:9555, 0.0.0.0:9555, [::1]:9555";
+}
+
+// GET /healthz's body: one line saying why it is (un)healthy, for a person reading a probe's log.
+std::string healthz_text(const BoardHealth& h) {
+  if (!h.finishing.empty()) return "ok: the run's loop has ended; " + h.finishing + "\n";
+  const std::string age = fmt::format("{:.1f} s ago", h.age_s);
+  if (h.healthy) return "ok: the event loop last published " + age + "\n";
+  return fmt::format(
+      "stuck: the event loop last published {} (healthy: within {} s); its ZeroMQ socket may "
+      "still accept connections\n",
+      age, MetricsBoard::kStaleAfter.count());
 }
 
 [[noreturn]] void refuse(std::string_view value, const std::string& why) {
@@ -195,17 +207,25 @@ MetricsServer::MetricsServer(const MetricsAddress& address, const MetricsBoard& 
     impl->pool = pool;
     return new SharedPool(std::move(pool));
   };
-  // Anything but GET (or HEAD) /metrics is answered 404 before cpp-httplib reads a body: it
-  // would answer a POST without Content-Length 400, and a POST with one after reading it.
+  // Anything but GET (or HEAD) of /metrics or /healthz is answered 404 before cpp-httplib reads
+  // a body: it would answer a POST without Content-Length 400, and a POST with one after reading
+  // it.
   http.set_pre_routing_handler([](const httplib::Request& request, httplib::Response& response) {
-    if ((request.method == "GET" || request.method == "HEAD") && request.path == "/metrics")
+    if ((request.method == "GET" || request.method == "HEAD") &&
+        (request.path == "/metrics" || request.path == "/healthz"))
       return httplib::Server::HandlerResponse::Unhandled;
     response.status = 404;
-    response.set_content("not found: this server answers GET /metrics only\n", "text/plain");
+    response.set_content("not found: this server answers GET /metrics and GET /healthz only\n",
+                         "text/plain");
     return httplib::Server::HandlerResponse::Handled;
   });
   http.Get("/metrics", [&board](const httplib::Request&, httplib::Response& response) {
     response.set_content(exposition_text(board.read()), kContentType);
+  });
+  http.Get("/healthz", [&board](const httplib::Request&, httplib::Response& response) {
+    const BoardHealth health = board.health();
+    response.status = health.healthy ? 200 : 503;
+    response.set_content(healthz_text(health), "text/plain; charset=utf-8");
   });
 
   errno = 0;

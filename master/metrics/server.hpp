@@ -1,6 +1,8 @@
 // Serves the master's metrics over HTTP for Prometheus to scrape (`--metrics HOST:PORT`, off by
 // default): GET /metrics answers the board's latest snapshot in the text exposition format 0.0.4
-// (Content-Type: text/plain; version=0.0.4; charset=utf-8); any other path or method, 404.
+// (Content-Type: text/plain; version=0.0.4; charset=utf-8); GET /healthz answers 200 while the
+// event loop publishes and 503 once it has not for MetricsBoard::kStaleAfter (a stuck master: a
+// liveness probe's signal, master/metrics/board.hpp); any other path or method, 404.
 //
 // cpp-httplib runs the listener on a thread of its own and the requests on a pool of two; the
 // event loop only ever publishes to the MetricsBoard. Choices, and why:

@@ -88,6 +88,13 @@ for name, pod, container in (("master", master_pod, mc), ("worker", worker_pod, 
     check(security.get("runAsNonRoot") is True, f"{name}: runAsNonRoot")
     check(security.get("runAsUser") == user, f"{name}: runAsUser {user}, the image's USER")
 check("livenessProbe" in mc, "master: a liveness probe")
+# A stuck master's ZeroMQ port still accepts connections: liveness must ask its event loop.
+live = mc.get("livenessProbe", {}).get("httpGet", {})
+check(live.get("path") == "/healthz", "master: liveness is GET /healthz")
+named_ports = {p["name"]: p["containerPort"] for p in mc.get("ports", [])}
+metrics_flag = flag(mc["args"], "--metrics") or ""
+check(str(named_ports.get(live.get("port"), live.get("port"))) == metrics_flag.rsplit(":", 1)[-1],
+      f"master: liveness probes the --metrics port ({metrics_flag})")
 
 
 def secret_file(pod, container, path):

@@ -55,6 +55,9 @@ foreach(name metrics json_logs)
          nlohmann_json::nlohmann_json PkgConfig::HTTPLIB)
   add_dependencies(test_integration_${name} longjump-master longjump-worker)
 endforeach()
+# The image's healthcheck script, run from the source tree.
+target_compile_definitions(test_integration_metrics PRIVATE
+  LONGJUMP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The report (README "The report"): one short real run, the CTest fixture the other two read.
 # Registered by hand, not discovered, so that the fixture's order holds. The page is read back

@@ -2,7 +2,8 @@
 // it runs. A real run on zdt1 with local workers is scraped over HTTP (cpp-httplib's client)
 // every few milliseconds from its start to its exit; every scrape is read by
 // tests/support/prometheus_text (written from the format's documentation) and held to what the
-// run's own files say. The server alone answers GET /metrics and 404 to everything else; bad
+// run's own files say, and /healthz is 200 throughout. The server alone answers GET /metrics, GET
+// /healthz (503 for a board not published for a minute) and 404 to everything else; bad
 // --metrics values are refused before anything runs; the archive does not depend on metrics.
 #include <arpa/inet.h>
 #include <httplib.h>
@@ -12,7 +13,9 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <regex>
+#include <tuple>
 #include <vector>
 
 #include "common/config.hpp"
@@ -28,6 +31,8 @@ constexpr const char* kContentType = "text/plain; version=0.0.4";
 struct Scrape {
   std::string content_type;
   prom::Exposition metrics;
+  int healthz_status = 0;  // GET /healthz right after it (0: no answer)
+  std::string healthz_body;
 };
 
 // GETs http://127.0.0.1:port/metrics every `period` until `master` ends (bounded by `timeout`),
@@ -43,7 +48,11 @@ std::vector<Scrape> scrape_until_exit(Process& master, int port, std::chrono::mi
     if (const auto response = client.Get("/metrics"); response && response->status == 200) {
       try {
         scrapes.push_back(
-            {response->get_header_value("Content-Type"), prom::parse(response->body)});
+            {response->get_header_value("Content-Type"), prom::parse(response->body), 0, ""});
+        if (const auto health = client.Get("/healthz")) {
+          scrapes.back().healthz_status = health->status;
+          scrapes.back().healthz_body = health->body;
+        }
       } catch (const std::exception& e) {
         ADD_FAILURE() << "scrape " << scrapes.size() << " unreadable: " << e.what() << "\n"
                       << response->body;
@@ -118,6 +127,12 @@ TEST_F(Metrics, ScrapesOfARunAgreeWithItsHistoryFromStartToEnd) {
     const Scrape& s = scrapes[i];
     SCOPED_TRACE("scrape " + std::to_string(i));
     EXPECT_TRUE(s.content_type.starts_with(kContentType)) << s.content_type;
+    // A master whose loop turns is healthy from its start to its exit (the master may have
+    // closed the server between the two requests at the end).
+    if (s.healthz_status != 0 || i + 1 < scrapes.size()) {
+      EXPECT_EQ(s.healthz_status, 200) << s.healthz_body;
+      EXPECT_TRUE(s.healthz_body.starts_with("ok: ")) << s.healthz_body;
+    }
     for (const auto& [name, family] : s.metrics.families) {
       EXPECT_TRUE(name.starts_with("longjump_")) << name;
       EXPECT_TRUE(family.help.has_value()) << name;
@@ -184,6 +199,50 @@ TEST_F(Metrics, ScrapesOfARunAgreeWithItsHistoryFromStartToEnd) {
   EXPECT_EQ(value(last, "longjump_hypervolume"), std::stod(final_row.at(4)));
   EXPECT_GT(std::stod(final_row.at(4)), std::stod(history.at(1).at(4)))
       << "the hypervolume did not grow: its comparisons above could not fail";
+}
+
+// docker/healthcheck.sh, the image's HEALTHCHECK (and Kubernetes' liveness probe's /healthz),
+// run on a real master of this test's by its PID: healthy while it waits for workers, unhealthy
+// once it is frozen (SIGSTOP stops its metrics thread too, so /healthz does not answer; the stuck
+// loop's 503 is MetricsServer.HealthzAnswers503..., below), and healthy again once it goes on.
+TEST_F(Metrics, TheImagesHealthcheckPassesALiveMasterAndFailsAFrozenOne) {
+  RunSpec spec;
+  spec.local_workers = 0;  // it waits, its loop turning, until the test stops it
+  const int port = free_tcp_port();
+  spec.extra = {"--metrics", "127.0.0.1:" + std::to_string(port)};
+  std::string endpoint;
+  auto master = start_bound_master(spec, dir() / "run", endpoint);
+  ASSERT_TRUE(master->running()) << master->describe();
+  const fs::path script = fs::path(LONGJUMP_SOURCE_DIR) / "docker" / "healthcheck.sh";
+  int probes = 0;
+  const auto probe = [&] {
+    const std::string name = "probe" + std::to_string(++probes);
+    auto p = start("/bin/bash", name, {script.string(), std::to_string(master->pid())});
+    const ExitStatus status = p->wait(20s);
+    return std::pair{status, read_file(dir() / (name + ".stdout"))};
+  };
+
+  auto [status, said] = probe();
+  EXPECT_TRUE(status.ok()) << status.describe() << ": " << said;
+  master->signal(SIGSTOP);
+  std::tie(status, said) = probe();
+  master->signal(SIGCONT);
+  EXPECT_TRUE(status.exited && status.code == 1) << status.describe() << ": " << said;
+  EXPECT_NE(said.find("master's metrics at 127.0.0.1:" + std::to_string(port) + " do not answer"),
+            std::string::npos)
+      << said;
+  std::tie(status, said) = probe();
+  EXPECT_TRUE(status.ok()) << status.describe() << ": " << said;
+  // A PID that is not a longjump process is refused, as is a PID that is not a number.
+  std::tie(status, said) = [&] {
+    auto p = start("/bin/bash", "not-a-pid", {script.string(), "12x"});
+    return std::pair{p->wait(20s), read_file(dir() / "not-a-pid.stdout")};
+  }();
+  EXPECT_TRUE(status.exited && status.code == 1) << status.describe();
+  EXPECT_NE(said.find("no process 12x (allowed: a PID)"), std::string::npos) << said;
+
+  master->signal(SIGINT);
+  EXPECT_TRUE(master->wait(20s).ok()) << master->describe();
 }
 
 TEST_F(Metrics, ArchiveDoesNotDependOnMetricsOrTheLogFormat) {
@@ -288,7 +347,7 @@ TEST(MetricsServer, AnswersGetMetricsWithTheLatestSnapshotAndAnythingElseWith404
   ASSERT_TRUE(response);
   EXPECT_EQ(prom::parse(response->body).value("longjump_evaluations_total"), 8);
 
-  for (const std::string path : {"/", "/metrics/", "/metrics/x", "/other"}) {
+  for (const std::string path : {"/", "/metrics/", "/metrics/x", "/healthz/", "/other"}) {
     response = client.Get(path.c_str());
     ASSERT_TRUE(response) << path;
     EXPECT_EQ(response->status, 404) << path;
@@ -311,6 +370,42 @@ TEST(MetricsServer, AnswersGetMetricsWithTheLatestSnapshotAndAnythingElseWith404
     EXPECT_NE(std::string(e.what()).find("--metrics"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("in use"), std::string::npos) << e.what();
   }
+}
+
+// GET /healthz: 200 while the board is published, 503 once it has not been for kStaleAfter (a
+// loop that is stuck, whose ZeroMQ socket would still accept connections), and 200 again once
+// the driver has said the loop ended (the report's re-simulations publish nothing).
+TEST(MetricsServer, HealthzAnswers503OnceTheEventLoopHasNotPublishedForAMinute) {
+  MetricsBoard board;
+  MetricsServer server({"127.0.0.1", 0}, board);
+  const int port = std::stoi(server.url().substr(server.url().rfind(':') + 1));
+  httplib::Client client("127.0.0.1", port);
+  const auto now = MetricsBoard::Clock::now();
+
+  board.publish(MetricsSnapshot{}, now - std::chrono::seconds(2));
+  auto response = client.Get("/healthz");
+  ASSERT_TRUE(response) << httplib::to_string(response.error());
+  EXPECT_EQ(response->status, 200) << response->body;
+  EXPECT_TRUE(response->body.starts_with("ok: the event loop last published 2.")) << response->body;
+
+  board.publish(MetricsSnapshot{}, now - MetricsBoard::kStaleAfter - std::chrono::seconds(15));
+  response = client.Get("/healthz");
+  ASSERT_TRUE(response);
+  EXPECT_EQ(response->status, 503) << response->body;
+  EXPECT_TRUE(response->body.starts_with("stuck: the event loop last published 75."))
+      << response->body;
+  EXPECT_EQ(status_line(port, "HEAD /healthz HTTP/1.1\r\nHost: t\r\n\r\n"),
+            "HTTP/1.1 503 Service Unavailable");
+  // /metrics still answers: a stuck master's last numbers are what someone debugging it wants.
+  response = client.Get("/metrics");
+  ASSERT_TRUE(response);
+  EXPECT_EQ(response->status, 200);
+
+  board.finishing("writing the report");
+  response = client.Get("/healthz");
+  ASSERT_TRUE(response);
+  EXPECT_EQ(response->status, 200) << response->body;
+  EXPECT_EQ(response->body, "ok: the run's loop has ended; writing the report\n");
 }
 
 }  // namespace
