@@ -199,7 +199,10 @@ MetricsServer::MetricsServer(const MetricsAddress& address, const MetricsBoard& 
     const int yes = 1;
     setsockopt(socket, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
+  // The wait for a request's first byte is the keep-alive timeout (5 s by default), the read
+  // timeout only what follows it: both 2 s.
   http.set_keep_alive_max_count(1);
+  http.set_keep_alive_timeout(2);
   http.set_read_timeout(2, 0);
   http.new_task_queue = [impl = impl_.get()] {
     auto pool = std::make_shared<BoundedPool>();

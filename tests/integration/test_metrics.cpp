@@ -408,5 +408,37 @@ TEST(MetricsServer, HealthzAnswers503OnceTheEventLoopHasNotPublishedForAMinute) 
   EXPECT_EQ(response->body, "ok: the run's loop has ended; writing the report\n");
 }
 
+// Clients that connect and say nothing hold the server's two threads for at most 2 s each (the
+// wait for a request's first byte; cpp-httplib's default is 5 s), so a scrape or a liveness
+// probe behind them is answered within about that, and so is the master's exit.
+TEST(MetricsServer, ClientsThatSayNothingHoldItsThreadsForAtMostTwoSeconds) {
+  MetricsBoard board;
+  board.publish(MetricsSnapshot{});
+  MetricsServer server({"127.0.0.1", 0}, board);
+  const int port = std::stoi(server.url().substr(server.url().rfind(':') + 1));
+  std::vector<int> silent;
+  for (int k = 0; k < 2; ++k) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    address.sin_port = htons(static_cast<std::uint16_t>(port));
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+    silent.push_back(fd);
+  }
+  std::this_thread::sleep_for(100ms);  // both taken by the pool's threads
+  httplib::Client client("127.0.0.1", port);
+  client.set_read_timeout(10, 0);
+  const auto start = std::chrono::steady_clock::now();
+  const auto response = client.Get("/healthz");
+  const double waited_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_TRUE(response) << httplib::to_string(response.error());
+  EXPECT_EQ(response->status, 200);
+  EXPECT_LT(waited_s, 3.5) << "the silent clients held the threads longer than 2 s";
+  std::printf("answered behind two silent clients after %.2f s\n", waited_s);
+  for (const int fd : silent) ::close(fd);
+}
+
 }  // namespace
 }  // namespace longjump::it
