@@ -172,6 +172,13 @@ CheckpointStore::CheckpointStore(std::filesystem::path directory, unsigned keep)
     : directory_(std::move(directory)), keep_(std::max(1u, keep)) {}
 
 std::vector<std::filesystem::path> CheckpointStore::files() const {
+  std::vector<std::filesystem::path> paths;
+  for (auto& [generation, path] : numbered_files()) paths.push_back(std::move(path));
+  return paths;
+}
+
+std::vector<std::pair<unsigned long long, std::filesystem::path>> CheckpointStore::numbered_files()
+    const {
   std::vector<std::pair<unsigned long long, std::filesystem::path>> found;
   std::error_code ec;
   std::filesystem::directory_iterator it(directory_, ec);
@@ -197,9 +204,7 @@ std::vector<std::filesystem::path> CheckpointStore::files() const {
   if (ec) throw CheckpointError("cannot list " + directory_.string() + ": " + ec.message());
   std::sort(found.begin(), found.end(),
             [](const auto& a, const auto& b) { return a.first > b.first; });
-  std::vector<std::filesystem::path> paths;
-  for (auto& [generation, path] : found) paths.push_back(std::move(path));
-  return paths;
+  return found;
 }
 
 void CheckpointStore::write(const v1::Checkpoint& checkpoint) {
@@ -229,10 +234,19 @@ void CheckpointStore::write(unsigned completed_generations,
   std::vector<std::string_view> parts{header};
   parts.insert(parts.end(), payload_parts.begin(), payload_parts.end());
   write_file_atomically(directory_ / generation_file_name(completed_generations), parts);
-  const auto all = files();
-  for (std::size_t i = keep_; i < all.size(); ++i) {
+  // The file just written is good, and it and the keep - 1 before it stay. Files of later
+  // generations are what a resume from an older checkpoint skipped as corrupt: counted among
+  // the newest `keep`, they would have the good ones deleted (with keep 1, the one just
+  // written). They are set aside as NAME.superseded, which no load reads, and kept for a person
+  // to look at.
+  std::size_t kept = 0;
+  for (const auto& [generation, path] : numbered_files()) {
     std::error_code ec;
-    std::filesystem::remove(all[i], ec);
+    if (generation > completed_generations) {
+      std::filesystem::rename(path, path.string() + ".superseded", ec);
+    } else if (++kept > keep_) {
+      std::filesystem::remove(path, ec);
+    }
   }
 }
 

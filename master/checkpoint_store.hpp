@@ -20,6 +20,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "longjump/v1/checkpoint.pb.h"
@@ -55,7 +56,8 @@ class CheckpointStore {
   CheckpointStore(std::filesystem::path directory, unsigned keep);
 
   /// Writes the checkpoint of `checkpoint.completed_generations()`, replacing one of the same
-  /// generation, then removes all but the newest `keep` files.
+  /// generation, then removes all but it and the `keep - 1` files before it; files of later
+  /// generations (skipped as corrupt by the resume that led here) are renamed NAME.superseded.
   void write(const v1::Checkpoint& checkpoint);
   /// The same, from the serialised Checkpoint of that generation given as parts to be joined
   /// (run_state.hpp's checkpoint_payload: the run's cache is written from its own bytes).
@@ -72,6 +74,9 @@ class CheckpointStore {
   std::vector<std::filesystem::path> files() const;
 
  private:
+  /// (generation, file), newest first.
+  std::vector<std::pair<unsigned long long, std::filesystem::path>> numbered_files() const;
+
   std::filesystem::path directory_;
   unsigned keep_;
 };

@@ -220,6 +220,45 @@ TEST(CheckpointStore, CorruptNewestFallsBackToThePreviousWithAWarning) {
   EXPECT_NE(loaded->warnings[0].find("gen-000002.ckpt"), std::string::npos);
 }
 
+// A run resumed from an older checkpoint than its newest files (those corrupt) writes on from
+// there. Its writes must keep the good files: counted among the newest `keep`, the corrupt later
+// ones had them deleted, with keep 1 the file just written, with keep 2 the only good one when
+// an interrupted generation rewrote it. They are set aside instead.
+TEST(CheckpointStore, WritingAfterAFallbackNeverDeletesTheGoodCheckpoints) {
+  TempDir dir;
+  {
+    CheckpointStore store(dir.path(), 3);
+    for (unsigned g = 8; g <= 10; ++g) store.write(sample(g));
+  }
+  std::ofstream(dir.path() / "gen-000010.ckpt", std::ios::trunc) << "garbage";
+  std::ofstream(dir.path() / "gen-000009.ckpt", std::ios::trunc) << "garbage";
+
+  // keep 2: generation 9 is interrupted and its checkpoint rewrites generation 8's.
+  CheckpointStore two(dir.path(), 2);
+  auto loaded = two.load_newest();
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_EQ(loaded->checkpoint.completed_generations(), 8u);
+  EXPECT_EQ(loaded->warnings.size(), 2u);
+  two.write(sample(8));
+  loaded = two.load_newest();
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_EQ(loaded->checkpoint.completed_generations(), 8u);
+  EXPECT_TRUE(loaded->warnings.empty()) << "the corrupt later files are still read";
+  EXPECT_EQ(two.files(), std::vector<fs::path>{dir.path() / "gen-000008.ckpt"});
+  EXPECT_TRUE(fs::exists(dir.path() / "gen-000010.ckpt.superseded"));
+  EXPECT_TRUE(fs::exists(dir.path() / "gen-000009.ckpt.superseded"));
+
+  // keep 1 (lowered on resume): the run goes on to generation 9, then 10.
+  CheckpointStore one(dir.path(), 1);
+  one.write(sample(9));
+  EXPECT_EQ(one.files(), std::vector<fs::path>{dir.path() / "gen-000009.ckpt"});
+  one.write(sample(10));
+  EXPECT_EQ(one.files(), std::vector<fs::path>{dir.path() / "gen-000010.ckpt"});
+  loaded = one.load_newest();
+  ASSERT_TRUE(loaded.has_value());
+  EXPECT_EQ(loaded->checkpoint.completed_generations(), 10u);
+}
+
 TEST(CheckpointStore, AllCorruptIsAnErrorNotAFreshStart) {
   TempDir dir;
   CheckpointStore store(dir.path(), 3);
