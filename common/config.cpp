@@ -1,5 +1,6 @@
 #include "common/config.hpp"
 
+#include <google/protobuf/descriptor.h>
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 #include <google/protobuf/util/message_differencer.h>
@@ -243,10 +244,11 @@ void fail_field(const std::string& field, const std::string& value, const std::s
 }
 
 std::string field_value_text(double value) {
-  std::ostringstream s;
-  s.precision(17);
-  s << value;
-  return s.str();
+  // The shortest text that reads back to the same double: 0.04, not 0.040000000000000001.
+  char buffer[32];
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  if (error != std::errc()) return "?";
+  return std::string(buffer, end);
 }
 
 void require_positive(const std::string& field, double v) {
@@ -356,8 +358,46 @@ std::string default_preset_for(const RunConfig& file_and_flags) {
   return "paper-case1";
 }
 
+namespace {
+
+// proto3 enums are open: the text parser and the wire take any number (`sand { mode: 7 }`), which
+// the code would read as some other case. Every enum in the config, at any depth, must be one of
+// its declared values.
+void check_known_enums(const pb::Message& message, const std::string& path) {
+  const pb::Reflection* reflection = message.GetReflection();
+  std::vector<const pb::FieldDescriptor*> fields;
+  reflection->ListFields(message, &fields);
+  for (const pb::FieldDescriptor* field : fields) {
+    const std::string name = path.empty() ? field->name() : path + "." + field->name();
+    const int count = field->is_repeated() ? reflection->FieldSize(message, field) : 1;
+    for (int i = 0; i < count; ++i) {
+      const std::string at = field->is_repeated() ? name + "[" + std::to_string(i) + "]" : name;
+      if (field->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
+        check_known_enums(field->is_repeated() ? reflection->GetRepeatedMessage(message, field, i)
+                                               : reflection->GetMessage(message, field),
+                          at);
+      } else if (field->cpp_type() == pb::FieldDescriptor::CPPTYPE_ENUM) {
+        const int value = field->is_repeated() ? reflection->GetRepeatedEnumValue(message, field, i)
+                                               : reflection->GetEnumValue(message, field);
+        const pb::EnumDescriptor* type = field->enum_type();
+        if (type->FindValueByNumber(value) == nullptr) {
+          std::string names;
+          for (int k = 0; k < type->value_count(); ++k) {
+            if (type->value(k)->number() == 0) continue;  // *_UNSPECIFIED
+            names += (names.empty() ? "" : ", ") + type->value(k)->name();
+          }
+          fail_field(at, std::to_string(value), "one of " + names);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
 RunConfig make_effective(const RunConfig& layered) {
   RunConfig c = layered;
+  check_known_enums(c, "");
   if (!c.has_problem() || c.problem() == v1::PROBLEM_UNSPECIFIED) {
     fail("problem", "unset", joined_problem_names());
   }

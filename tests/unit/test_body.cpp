@@ -535,6 +535,11 @@ TEST(Body, BadModelNumbersNameTheField) {
               c.mutable_simulation()->set_body_dt_s(0.5);
             }).find("simulation.body_dt_s"),
             std::string::npos);
+  // From below too: 1e-9 s would be 2e9 body steps a landing.
+  EXPECT_NE(error_for([](RunConfig& c) {
+              c.mutable_simulation()->set_body_dt_s(1e-9);
+            }).find("simulation.body_dt_s = 1e-09 is not allowed (allowed: from 1e-6 to 0.01)"),
+            std::string::npos);
   // The knee (joint 4) has exponential limits in the preset.
   ASSERT_TRUE(load_preset("paper-case1").body().joints(4).has_exponential_limits());
   EXPECT_NE(

@@ -139,6 +139,22 @@ TEST(Config, BadValuesNameFieldValueAndRange) {
             std::string::npos);
 }
 
+// proto3's enums are open: the parser takes `mode: 7`, which the code would read as another case
+// (a window that never follows the body) and `problem: 99` as a benchmark with no variables.
+// Every enum, at any depth, is refused unless it is a declared value, naming its field.
+TEST(Config, AnEnumNumberThatNamesNoValueIsRefusedNamingTheFieldAndTheValues) {
+  const std::string mode = error_for("sand { mode: 7 }", "paper-case1");
+  EXPECT_NE(mode.find("sand.mode = 7 is not allowed (allowed: one of FLOATING, FULL, NONE, RFT)"),
+            std::string::npos)
+      << mode;
+  const std::string problem = error_for("problem: 99");
+  EXPECT_NE(problem.find("problem = 99"), std::string::npos) << problem;
+  EXPECT_NE(problem.find("LONGJUMP, ZDT1"), std::string::npos) << problem;
+  const std::string objective = error_for("objectives: [DISTANCE, 9]", "paper-case1");
+  EXPECT_NE(objective.find("objectives[1] = 9"), std::string::npos) << objective;
+  EXPECT_EQ(error_for("sand { mode: 4 }", "paper-case1"), "") << "4 is RFT, a declared value";
+}
+
 TEST(Config, LongjumpObjectivesMustBeThePapersCases) {
   RunConfig c = load_preset("paper-case1");
   overlay(c, parse_textproto("objectives: [EFFORT, DISTANCE]", "file"));

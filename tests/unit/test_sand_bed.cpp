@@ -184,6 +184,64 @@ TEST(SandBed, ABedTooSmallForItsDisksNamesTheFieldThatIsTooSmall) {
   EXPECT_EQ(error_of(base), "");
 }
 
+// What a worker's settling refuses, the master's check (build_sand_model without settling, as
+// validate_problem calls it) refuses too, naming the field: before, `settle_speed_mps: 0` passed
+// the master and every worker answered UNAVAILABLE, leaving the run waiting for good. And what one
+// evaluation or settling can cost is bounded, whatever the config.
+TEST(SandBed, TheMastersCheckRefusesWhatTheWorkersSettlingWouldAndBoundsTheWork) {
+  const RunConfig base = make_effective(load_preset("paper-case1"));
+  const auto error_of = [&](void (*change)(RunConfig&)) -> std::string {
+    RunConfig c = base;
+    change(c);
+    try {
+      build_sand_model(c, false);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  struct Bad {
+    void (*change)(RunConfig&);
+    const char* needle;
+  };
+  const Bad bad[] = {
+      {[](RunConfig& c) { c.mutable_sand()->set_settle_speed_mps(0); },
+       "sand.settle_speed_mps = 0"},
+      {[](RunConfig& c) { c.mutable_sand()->set_pour_friction(-1); }, "sand.pour_friction = -1"},
+      {[](RunConfig& c) { c.mutable_sand()->set_settle_time_limit_s(100); },
+       "sand.settle_time_limit_s = 100"},
+      {[](RunConfig& c) { c.mutable_sand()->set_steps_per_contact(5000); },
+       "sand.steps_per_contact = 5000"},
+      // 3.4e7 disks, a few GB a worker.
+      {[](RunConfig& c) {
+         c.mutable_sand()->set_min_radius_m(1e-4);
+         c.mutable_sand()->set_max_radius_m(1.5e-4);
+       },
+       "sand.min_radius_m = 1e-04 is not allowed (allowed: radii that leave at most 1e6 disks"},
+      {[](RunConfig& c) {
+         c.mutable_sand()->set_mode(v1::FULL);
+         c.mutable_sand()->set_pit_length_m(9e5);
+       },
+       "sand.pit_length_m = 9e+05"},
+      // A sand step of femtoseconds: 1e9 of them a body step.
+      {[](RunConfig& c) { c.mutable_sand()->set_normal_stiffness_n_per_m(1e20); },
+       "sand.settle_time_limit_s = 4 is not allowed (allowed: at most 1e8 steps of the bed's "},
+      {[](RunConfig& c) {
+         c.mutable_sand()->set_normal_stiffness_n_per_m(1e20);
+         c.mutable_sand()->set_settle_time_limit_s(0);  // no settling: the landing's bound
+       },
+       "sand.normal_stiffness_N_per_m = 1e+20"},
+  };
+  for (const Bad& b : bad) {
+    const std::string error = error_of(b.change);
+    EXPECT_NE(error.find(b.needle), std::string::npos) << b.needle << ": " << error;
+    EXPECT_NE(error.find("is not allowed (allowed: "), std::string::npos) << error;
+  }
+  EXPECT_EQ(error_of([](RunConfig&) {}), "");
+  // The full pit of the paper's length is well inside the bound.
+  EXPECT_EQ(error_of([](RunConfig& c) { c.mutable_sand()->set_mode(v1::FULL); }), "");
+}
+
 // sand.mode RFT builds no bed (nothing to settle) and takes the resistive-force law from the
 // config; each of its fields is checked in every mode, naming the field and the value.
 TEST(SandBed, TheResistiveForcePitHasNoBedAndItsLawIsChecked) {

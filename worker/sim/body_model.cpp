@@ -207,8 +207,9 @@ BodyModel build_body_model(const RunConfig& effective) {
   m.duration_s = sim.duration_s();
   require_positive("simulation.duration_s", m.duration_s);
   m.body_dt_s = sim.body_dt_s();
-  if (!(m.body_dt_s > 0 && m.body_dt_s <= 0.01))
-    fail("simulation.body_dt_s", text(m.body_dt_s), "more than 0 and at most 0.01");
+  // From below too: a landing takes duration_s / body_dt_s body steps (2e4 by default).
+  if (!(m.body_dt_s >= 1e-6 && m.body_dt_s <= 0.01))
+    fail("simulation.body_dt_s", text(m.body_dt_s), "from 1e-6 to 0.01");
   m.baumgarte_alpha_per_s = sim.baumgarte_alpha_per_s();
   m.baumgarte_beta_per_s = sim.baumgarte_beta_per_s();
   require_non_negative("simulation.baumgarte_alpha_per_s", m.baumgarte_alpha_per_s);

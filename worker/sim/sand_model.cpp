@@ -1,9 +1,18 @@
 #include "worker/sim/sand_model.hpp"
 
 #include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace longjump::sim {
 namespace {
+
+// Bounds on what one evaluation can cost, whatever the config: a sand step resolves a contact in
+// at most this many steps (10 by default, validation codes use 50), and a body step takes at most
+// this many sand steps (5 by default).
+constexpr double kMaxStepsPerContact = 1000;
+constexpr double kMaxSandStepsPerBodyStep = 1e4;
 
 [[noreturn]] void fail(const std::string& field, double value, const std::string& allowed) {
   fail_field(field, field_value_text(value), allowed);
@@ -44,7 +53,9 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
     fail("sand.max_radius_m", c.max_radius_m(), "at least sand.min_radius_m");
   require_positive("sand.particle_density_kg_m3", c.particle_density_kg_m3());
   require_positive("sand.out_of_plane_depth_m", c.out_of_plane_depth_m());
-  require_positive("sand.steps_per_contact", c.steps_per_contact());
+  if (!(c.steps_per_contact() > 0 && c.steps_per_contact() <= kMaxStepsPerContact)) {
+    fail("sand.steps_per_contact", c.steps_per_contact(), "more than 0 and at most 1000");
+  }
   require_positive("sand.pit_depth_m", c.pit_depth_m());
   require_positive("sand.pit_length_m", c.pit_length_m());
   require_positive("sand.window_length_m", c.window_length_m());
@@ -120,6 +131,31 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   }
   if (!(spec.depth_m > 4 * spec.max_radius_m)) {
     fail("sand.pit_depth_m", spec.depth_m, "more than 4 disk radii (sand.max_radius_m)");
+  }
+  // What the workers' settling refuses is refused here too, where the master checks the config:
+  // a config every worker refuses would leave the run waiting for good.
+  try {
+    dem::validate_bed_spec(spec);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("sand: ") + e.what());
+  }
+  // The work of a landing's body step, and of the full pit's disks, is bounded like the bed's.
+  const double sand_steps = std::ceil(effective.simulation().body_dt_s() / m.dt_s);
+  if (!(sand_steps <= kMaxSandStepsPerBodyStep)) {
+    fail("sand.normal_stiffness_N_per_m", c.normal_stiffness_n_per_m(),
+         "a stiffness, sand.steps_per_contact and disk size whose sand step (here " +
+             dem::shortest_text(m.dt_s) + " s) leaves at most 10000 a body step of " +
+             "simulation.body_dt_s = " + dem::shortest_text(effective.simulation().body_dt_s()) +
+             " s");
+  }
+  if (m.mode == v1::FULL &&
+      !(dem::most_disks(c.pit_length_m(), spec.depth_m, spec.min_radius_m) <= dem::kMaxBedDisks)) {
+    fail("sand.pit_length_m", c.pit_length_m(),
+         "a full pit (sand.mode FULL) of at most 1e6 disks of sand.min_radius_m: up to " +
+             std::to_string(static_cast<long long>(dem::kMaxBedDisks * std::numbers::pi *
+                                                   spec.min_radius_m * spec.min_radius_m /
+                                                   spec.depth_m)) +
+             " m here");
   }
   if (!settle) return m;
   try {

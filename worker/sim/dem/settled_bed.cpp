@@ -50,7 +50,11 @@ double bed_time_step_s(const BedSpec& spec) {
   return spec.contact.contact_duration_s(disk_mass_kg(spec, spec.min_radius_m) / 2) / 20;
 }
 
-SettledBed settle_bed(const BedSpec& spec) {
+double most_disks(double length_m, double depth_m, double min_radius_m) {
+  return length_m * depth_m / (kPi * min_radius_m * min_radius_m);
+}
+
+void validate_bed_spec(const BedSpec& spec) {
   // Each number a config sets, by its field (NaN: left unset, worker/sim/unset.hpp).
   check_field(spec.particle_density_kg_m3 > 0 && std::isfinite(spec.particle_density_kg_m3),
               "sand.particle_density_kg_m3", spec.particle_density_kg_m3, "a finite number > 0");
@@ -58,8 +62,9 @@ SettledBed settle_bed(const BedSpec& spec) {
               "sand.out_of_plane_depth_m", spec.out_of_plane_depth_m, "a finite number > 0");
   check_field(std::isfinite(spec.gravity_mps2), "body.gravity_mps2", spec.gravity_mps2,
               "a finite number");
-  check_field(spec.settle_time_limit_s >= 0 && std::isfinite(spec.settle_time_limit_s),
-              "sand.settle_time_limit_s", spec.settle_time_limit_s, "a finite number >= 0");
+  check_field(spec.settle_time_limit_s >= 0 && spec.settle_time_limit_s <= kMaxSettleTimeS,
+              "sand.settle_time_limit_s", spec.settle_time_limit_s,
+              "from 0 to " + shortest_text(kMaxSettleTimeS));
   check_field(spec.settle_speed_mps > 0 && std::isfinite(spec.settle_speed_mps),
               "sand.settle_speed_mps", spec.settle_speed_mps, "a finite number > 0");
   check_field(spec.pour_friction >= 0 && std::isfinite(spec.pour_friction), "sand.pour_friction",
@@ -74,6 +79,23 @@ SettledBed settle_bed(const BedSpec& spec) {
   if (!(spec.length_m > 4 * spec.max_radius_m && spec.depth_m > 4 * spec.max_radius_m)) {
     throw std::invalid_argument("sand bed: length and depth must be more than 4 disk radii");
   }
+  const double disks = most_disks(spec.length_m, spec.depth_m, spec.min_radius_m);
+  check_field(disks <= kMaxBedDisks, "sand.min_radius_m", spec.min_radius_m,
+              "radii that leave at most 1e6 disks in the bed (this one, " +
+                  shortest_text(spec.length_m) + " m by " + shortest_text(spec.depth_m) +
+                  " m, would hold up to " + std::to_string(static_cast<long long>(disks)) +
+                  "); or a shorter sand.window_length_m or sand.pit_depth_m");
+  // The pour's step is the bed's own, longer by 1/sqrt(pour_stiffness_scale); the settling at
+  // the real stiffness takes the bed's step.
+  const double steps = spec.settle_time_limit_s / bed_time_step_s(spec);
+  check_field(steps <= kMaxSettleSteps, "sand.settle_time_limit_s", spec.settle_time_limit_s,
+              "at most 1e8 steps of the bed's " + shortest_text(bed_time_step_s(spec)) +
+                  " s (t_c / 20 of its lightest disks): a shorter limit, softer contacts "
+                  "(sand.normal_stiffness_N_per_m) or larger disks");
+}
+
+SettledBed settle_bed(const BedSpec& spec) {
+  validate_bed_spec(spec);
   Rng rng(spec.seed, 0x5a4d);
   const double r_max = spec.max_radius_m;
   const double spacing = 2.2 * r_max;

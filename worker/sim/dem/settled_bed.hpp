@@ -54,6 +54,18 @@ double disk_mass_kg(const BedSpec& spec, double radius_m);
 /// The integration step: spec.dt_s, or t_c / 20 of two of the lightest disks.
 double bed_time_step_s(const BedSpec& spec);
 
+/// Throws std::invalid_argument naming the field, its value and what is allowed for anything
+/// settle_bed refuses, without settling: the master checks a config with it, so that no config
+/// it serves is one every worker refuses. Bounds what a settling can cost: the settling time
+/// (at most kMaxSettleTimeS), its steps (kMaxSettleSteps) and the disks (kMaxBedDisks, estimated
+/// from above as the bed's area over a smallest disk's).
+void validate_bed_spec(const BedSpec& spec);
+inline constexpr double kMaxSettleTimeS = 60;
+inline constexpr double kMaxSettleSteps = 1e8;
+inline constexpr double kMaxBedDisks = 1e6;
+/// The disks a bed of length x depth holds at most (its area over a smallest disk's).
+double most_disks(double length_m, double depth_m, double min_radius_m);
+
 SettledBed settle_bed(const BedSpec& spec);
 
 /// Solid area fraction of the disks whose centres lie in [x0, x1] x [y0, y1].
