@@ -82,6 +82,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (simulate->parsed()) {
+    // A report's simulation (master/report/resimulate.cpp) ends with the master that started it:
+    // SIGTERM's default action, as `simulate` installs no handler.
+    if (const char* parent = std::getenv("LONGJUMP_EXIT_WITH_PARENT")) {
+      prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (std::to_string(getppid()) != parent) {  // it died before prctl
+        std::cerr << "longjump-worker simulate: the master that started it is gone\n";
+        return 2;
+      }
+    }
     try {
       if (sand_option->count() > 0)
         sim.config.flags.mutable_sand()->set_mode(longjump::parse_sand_mode(sand));

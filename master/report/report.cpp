@@ -1,6 +1,8 @@
 #include "master/report/report.hpp"
 
+#include <fcntl.h>
 #include <spdlog/spdlog.h>
+#include <stdio.h>
 
 #include <cmath>
 #include <fstream>
@@ -27,13 +29,28 @@ std::string values_text(const ProblemInfo& info, const std::vector<double>& v) {
   return s;
 }
 
+// Puts `partial` in the place of `final` (which may not exist), atomically where the file system
+// can swap two directories (renameat2's RENAME_EXCHANGE), then removes what was there.
+void replace_directory(const fs::path& partial, const fs::path& final) {
+  std::error_code ec;
+  if (fs::exists(final, ec) &&
+      ::renameat2(AT_FDCWD, partial.c_str(), AT_FDCWD, final.c_str(), RENAME_EXCHANGE) == 0) {
+    fs::remove_all(partial, ec);  // now the old solutions
+    return;
+  }
+  fs::remove_all(final, ec);
+  fs::rename(partial, final);
+}
+
 // Re-simulates `solutions` (their files and outcome filled in), the aliases as symlinks to the
-// first name's directory.
+// first name's directory. They are simulated into solutions.partial/, which takes the place of
+// solutions/ only once every one has been: a report interrupted (Ctrl-C, a killed master) leaves
+// the solutions and the page of the report before it, which link to each other.
 void resimulate(const RunRecord& run, const ReportOptions& options,
                 std::vector<SolutionReport>& solutions) {
-  const fs::path root = run.dir / "solutions";
+  const fs::path root = run.dir / "solutions.partial";
   std::error_code ec;
-  fs::remove_all(root, ec);  // the report's own directory: no solution of an older archive stays
+  fs::remove_all(root, ec);  // an interrupted report's
   fs::create_directories(root);
   std::vector<SimulationJob> jobs;
   for (const auto& s : solutions)
@@ -77,6 +94,7 @@ void resimulate(const RunRecord& run, const ReportOptions& options,
       s.outcome += std::string(" No animation: ") + e.what();
     }
   }
+  replace_directory(root, run.dir / "solutions");
 }
 
 }  // namespace

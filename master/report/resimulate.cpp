@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #include "master/report/run_record.hpp"
@@ -44,8 +45,17 @@ pid_t start(const fs::path& binary, const fs::path& config, const SimulationJob&
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  // The child follows this process (worker/main.cpp): a master killed during its report leaves no
+  // simulation writing into the directories the next report empties and fills again.
+  std::vector<std::string> env_strings = {"LONGJUMP_EXIT_WITH_PARENT=" + std::to_string(getpid())};
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (!std::string_view(*e).starts_with("LONGJUMP_EXIT_WITH_PARENT=")) env_strings.push_back(*e);
+  }
+  std::vector<char*> env;
+  for (auto& e : env_strings) env.push_back(e.data());
+  env.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
     error = "cannot start " + binary.string() + ": " + std::strerror(rc);

@@ -73,6 +73,7 @@ foreach(case ARunWritesALightReportDuringTheRunAndTheFullOneAtItsEnd
              CommandWritesEveryFigureAndTheSolutionsReproduceTheArchive
              HeadlessChromiumRendersEveryFigureAndTheScreenshotIsNotBlank
              AnInterruptedReportKillsItsSimulationsAndSaysSo
+             AReportKilledOutrightLeavesNoSimulationRunning
              TheCommandIsRefusedOnTheDirectoryOfALiveRun
              ACompleteRunStartedAgainKeepsItsFullReport)
   add_test(NAME ReportTest.${case} COMMAND test_integration_report --gtest_filter=ReportTest.${case})
@@ -86,4 +87,5 @@ set_tests_properties(ReportTest.ARunWritesALightReportDuringTheRunAndTheFullOneA
 set_tests_properties(ReportTest.CommandWritesEveryFigureAndTheSolutionsReproduceTheArchive
   ReportTest.HeadlessChromiumRendersEveryFigureAndTheScreenshotIsNotBlank
   ReportTest.AnInterruptedReportKillsItsSimulationsAndSaysSo
+  ReportTest.AReportKilledOutrightLeavesNoSimulationRunning
   PROPERTIES FIXTURES_REQUIRED report_run RESOURCE_LOCK report_run)

@@ -79,6 +79,22 @@ std::map<std::string, std::vector<std::string>> archive_by_genome(const fs::path
   return rows;
 }
 
+// Every file and link under `root`, relative, with its size or target, sorted.
+std::vector<std::string> tree_listing(const fs::path& root) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(root, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string rel = fs::relative(it->path(), root).string();
+    if (it->is_symlink()) {
+      out.push_back(rel + " -> " + fs::read_symlink(it->path()).string());
+    } else if (it->is_regular_file()) {
+      out.push_back(rel + " " + std::to_string(it->file_size()));
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 class ReportTest : public IntegrationTest {
  protected:
   // The solutions' section names, in page order.
@@ -87,6 +103,32 @@ class ReportTest : public IntegrationTest {
     for (auto id : page.values("//h:section[@class='solution']/@id"))
       names.push_back(id.substr(std::string("solution-").size()));
     return names;
+  }
+
+  // A report of a copy of the run, started and then stopped by `sig` once its first simulation
+  // runs. Returns the copy; `report` is the stopped process.
+  fs::path start_and_stop_a_report(std::unique_ptr<Process>& report, int sig,
+                                   std::string& page_before, std::vector<std::string>& listing) {
+    const fs::path copy = dir() / "run";
+    fs::copy(kRun, copy, fs::copy_options::recursive);
+    page_before = read_file(copy / "report.html");
+    listing = tree_listing(copy / "solutions");
+    report = start_master("report", {"report", copy.string(), "--jobs", "1"});
+    // The first simulation has started once its log exists (in solutions.partial/, which takes
+    // solutions/' place only once every one has been simulated).
+    const auto started = std::chrono::steady_clock::now();
+    bool simulating = false;
+    while (!simulating && std::chrono::steady_clock::now() - started < 120s && report->running()) {
+      std::error_code ec;
+      for (fs::recursive_directory_iterator it(copy / "solutions.partial", ec), end;
+           !ec && it != end; it.increment(ec)) {
+        simulating = simulating || it->path().filename() == "simulate.log";
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    EXPECT_TRUE(simulating) << report->describe();
+    ::kill(report->pid(), sig);
+    return copy;
   }
 };
 
@@ -274,37 +316,62 @@ TEST_F(ReportTest, ACompleteRunStartedAgainKeepsItsFullReport) {
             std::string::npos);
 }
 
+// Every process whose command line names `copy`, once none has for a moment (bounded).
+std::vector<std::string> processes_naming(const fs::path& copy, std::chrono::milliseconds within) {
+  std::vector<std::string> left;
+  const auto deadline = std::chrono::steady_clock::now() + within;
+  do {
+    left.clear();
+    for (const auto& e : fs::directory_iterator("/proc")) {
+      const std::string cmdline = read_file(e.path() / "cmdline");
+      if (cmdline.find(copy.string()) != std::string::npos)
+        left.push_back(e.path().string() + " " + cmdline);
+    }
+    if (left.empty()) break;
+    std::this_thread::sleep_for(50ms);
+  } while (std::chrono::steady_clock::now() < deadline);
+  return left;
+}
+
+// Interrupted (SIGINT) while it simulates, `report` kills its simulations, ends at once saying
+// so, and leaves the report before it whole: its page and the solutions that page links to.
 TEST_F(ReportTest, AnInterruptedReportKillsItsSimulationsAndSaysSo) {
   ASSERT_TRUE(fs::exists(kRun / "archive.csv")) << "no run in " << kRun << " (ReportRun first)";
-  const fs::path copy = dir() / "run";
-  fs::copy(kRun, copy, fs::copy_options::recursive);
-  fs::remove_all(copy / "solutions");
-  auto report = start_master("report", {"report", copy.string(), "--jobs", "1"});
-  // The first simulation has started once its log exists.
-  const auto started = std::chrono::steady_clock::now();
-  bool simulating = false;
-  while (!simulating && std::chrono::steady_clock::now() - started < 120s && report->running()) {
-    std::error_code ec;
-    for (fs::recursive_directory_iterator it(copy / "solutions", ec), end; !ec && it != end;
-         it.increment(ec)) {
-      simulating = simulating || it->path().filename() == "simulate.log";
-    }
-    std::this_thread::sleep_for(20ms);
-  }
-  ASSERT_TRUE(simulating) << report->describe();
+  std::unique_ptr<Process> report;
+  std::string page_before;
+  std::vector<std::string> listing;
+  const fs::path copy = start_and_stop_a_report(report, SIGINT, page_before, listing);
+  ASSERT_FALSE(HasFailure());
   const auto interrupted = std::chrono::steady_clock::now();
-  ::kill(report->pid(), SIGINT);
   report->wait(30s);
   EXPECT_LT(std::chrono::steady_clock::now() - interrupted, 5s) << report->describe();
   EXPECT_EQ(report->status().code, 2) << report->describe();
   EXPECT_NE(report->stderr_text().find("interrupted by a signal"), std::string::npos)
       << report->describe();
   // No simulate process of the copy is left: every /proc/PID/cmdline naming it is gone.
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string cmdline = read_file(e.path() / "cmdline");
-    EXPECT_EQ(cmdline.find(copy.string()), std::string::npos)
-        << "left running: " << e.path() << " " << cmdline;
-  }
+  for (const auto& p : processes_naming(copy, 0ms)) ADD_FAILURE() << "left running: " << p;
+  // Before 2026-12-24 the solutions were emptied first, leaving a full page whose links led
+  // nowhere, which a master restarted on the finished run then kept.
+  EXPECT_EQ(read_file(copy / "report.html"), page_before);
+  EXPECT_EQ(tree_listing(copy / "solutions"), listing);
+  EXPECT_FALSE(listing.empty());
+}
+
+// A master killed outright (SIGKILL: the OOM killer, an expired grace period) while its report
+// simulates takes its simulations with it (before, they ran on, writing into directories the
+// next report empties and fills again).
+TEST_F(ReportTest, AReportKilledOutrightLeavesNoSimulationRunning) {
+  ASSERT_TRUE(fs::exists(kRun / "archive.csv")) << "no run in " << kRun << " (ReportRun first)";
+  std::unique_ptr<Process> report;
+  std::string page_before;
+  std::vector<std::string> listing;
+  const fs::path copy = start_and_stop_a_report(report, SIGKILL, page_before, listing);
+  ASSERT_FALSE(HasFailure());
+  report->wait(10s);
+  EXPECT_TRUE(report->status().signaled) << report->describe();
+  for (const auto& p : processes_naming(copy, 10s)) ADD_FAILURE() << "left running: " << p;
+  EXPECT_EQ(read_file(copy / "report.html"), page_before);
+  EXPECT_EQ(tree_listing(copy / "solutions"), listing);
 }
 
 TEST_F(ReportTest, HeadlessChromiumRendersEveryFigureAndTheScreenshotIsNotBlank) {
