@@ -92,6 +92,10 @@ class LongjumpEvaluator final : public Evaluator {
       }
       out.objectives = std::move(values.values);
       out.ok = true;
+    } catch (const std::bad_alloc&) {
+      out = {};
+      out.unavailable = true;
+      out.error = "this worker ran out of memory during the evaluation";
     } catch (const std::exception& e) {
       out.error = e.what();
     }
@@ -128,7 +132,7 @@ v1::Result to_result(const EvaluationOutcome& outcome, std::uint64_t task_id, st
   v1::Result result;
   result.set_task_id(task_id);
   result.set_attempt(attempt);
-  result.set_status(outcome.ok ? v1::OK : v1::FAILED);
+  result.set_status(outcome.unavailable ? v1::UNAVAILABLE : outcome.ok ? v1::OK : v1::FAILED);
   for (const double v : outcome.objectives) result.add_objectives(v);
   result.set_error(outcome.error.substr(0, kMaxErrorTextBytes));  // the wire's size limit
   *result.mutable_counters() = outcome.counters;

@@ -19,6 +19,10 @@ namespace longjump {
 
 struct EvaluationOutcome {
   bool ok = false;
+  // Not an answer: this worker could not finish it (memory ran out), which depends on the
+  // machine, not on (config, genome). Sent as UNAVAILABLE, so the master gives the task to
+  // another worker instead of recording a FAILED that another slot count would not have given.
+  bool unavailable = false;
   std::vector<double> objectives;  // the problem's own units and senses
   std::string error;               // why not ok
   v1::Counters counters;           // wall_s is filled by the caller

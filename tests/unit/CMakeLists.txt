@@ -33,3 +33,4 @@ longjump_test(test_metrics LABEL unit SOURCES test_metrics.cpp
 longjump_test(test_json_log LABEL unit SOURCES test_json_log.cpp
   LIBS longjump_common nlohmann_json::nlohmann_json)
 longjump_test(test_status_line LABEL unit SOURCES test_status_line.cpp LIBS longjump_common)
+longjump_test(test_evaluator LABEL unit SOURCES test_evaluator.cpp LIBS longjump_problems)
