@@ -153,7 +153,7 @@ BatchOutcome MasterService::evaluate(const std::vector<std::string>& genomes,
     poll_once(std::chrono::milliseconds(50));
     const Scheduler& scheduler = handler_.scheduler();
     const auto now = Clock::now();
-    if (scheduler.worker_count() > scheduler.quarantined_workers()) {
+    if (scheduler.workers_taking_tasks() > 0) {
       next_no_worker_warning = now + kNoWorkerWarningAfter;
     } else if (now >= next_no_worker_warning) {
       spdlog::warn(

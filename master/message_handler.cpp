@@ -151,6 +151,18 @@ void MessageHandler::handle_envelope(const PeerId& peer, const v1::Envelope& env
   }
   switch (envelope.body_case()) {
     case v1::Envelope::kHeartbeat:
+      if (envelope.heartbeat().stopping()) {
+        const std::string id = scheduler_.worker_id(peer);
+        const Scheduler::Stopping said =
+            scheduler_.worker_stopping(peer, envelope.heartbeat().still_running());
+        if (said.first) {
+          spdlog::info(
+              "worker {} is stopping: its {} tasks go to other workers; the results of those it "
+              "still runs count",
+              id, said.tasks);
+        }
+        if (said.forgotten) spdlog::info("worker {} has stopped", id);
+      }
       return;
     case v1::Envelope::kConfigRequest: {
       const auto it = configs_.find(envelope.config_request().config_hash());

@@ -34,6 +34,37 @@ bool Scheduler::heard_from(const PeerId& peer, SteadyTime now) {
   return true;
 }
 
+Scheduler::Stopping Scheduler::worker_stopping(const PeerId& peer, std::uint32_t still_running) {
+  Stopping said;
+  const auto w = workers_.find(peer);
+  if (w == workers_.end()) return said;
+  Worker& worker = w->second;
+  if (!worker.stopping) {
+    worker.stopping = true;
+    said.first = true;
+    said.tasks = worker.in_flight.size();
+    // Requeued in descending id order, so that the queue front holds them in ascending order.
+    const std::set<std::uint64_t> held = worker.in_flight;
+    for (auto t = held.rbegin(); t != held.rend(); ++t) {
+      const auto task = outstanding_.find(*t);
+      if (task == outstanding_.end() || task->second.at.count(peer) == 0) continue;
+      worker.abandoned.insert({*t, task->second.at.at(peer).attempt});
+      drop_copy(*t, task->second, peer);
+    }
+  }
+  if (still_running == 0) {
+    workers_.erase(w);
+    said.forgotten = true;
+  }
+  return said;
+}
+
+std::size_t Scheduler::workers_taking_tasks() const {
+  std::size_t n = 0;
+  for (const auto& [peer, w] : workers_) n += w.strikes < settings_.quarantine_after && !w.stopping;
+  return n;
+}
+
 std::string Scheduler::worker_id(const PeerId& peer) const {
   const auto it = workers_.find(peer);
   return it == workers_.end() ? std::string() : it->second.worker_id;
@@ -170,7 +201,7 @@ std::vector<Dispatch> Scheduler::dispatch(SteadyTime now) {
     const PeerId* best_peer = nullptr;
     bool any_free = false, another_exists = false;
     for (auto& [peer, w] : workers_) {
-      if (w.strikes >= settings_.quarantine_after) continue;
+      if (w.strikes >= settings_.quarantine_after || w.stopping) continue;
       const bool avoided = task.avoid.count(peer) != 0;
       another_exists = another_exists || !avoided;
       const std::size_t capacity = std::size_t{w.slots} * settings_.tasks_per_slot;
@@ -186,7 +217,7 @@ std::vector<Dispatch> Scheduler::dispatch(SteadyTime now) {
       // Only avoided workers are left: try one again, by what it holds now (a lone worker gets
       // its expired task back, as its lease said).
       for (auto& [peer, w] : workers_) {
-        if (w.strikes >= settings_.quarantine_after) continue;
+        if (w.strikes >= settings_.quarantine_after || w.stopping) continue;
         if (w.in_flight.size() >= std::size_t{w.slots} * settings_.tasks_per_slot) continue;
         if (best == nullptr ||
             w.in_flight.size() * best->slots < best->in_flight.size() * w.slots) {
@@ -233,8 +264,8 @@ const PeerId* Scheduler::backup_peer(const Task& task) const {
   for (const auto& [peer, w] : workers_) {
     // Idle: a slot with nothing in it. A worker with room in its queue but every slot busy
     // would only start the copy after its own tasks, doubling work without gaining time.
-    const bool idle =
-        w.strikes < settings_.quarantine_after && w.in_flight.size() + w.abandoned.size() < w.slots;
+    const bool idle = w.strikes < settings_.quarantine_after && !w.stopping &&
+                      w.in_flight.size() + w.abandoned.size() < w.slots;
     if (!idle || task.at.count(peer) != 0 || task.avoid.count(peer) != 0) continue;
     if (best == nullptr || w.in_flight.size() * best->slots < best->in_flight.size() * w.slots) {
       best = &w;

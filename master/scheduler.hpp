@@ -87,6 +87,16 @@ class Scheduler {
   /// Any message from a registered peer keeps it alive. Returns false if the peer is unknown.
   bool heard_from(const PeerId& peer, SteadyTime now);
   bool is_registered(const PeerId& peer) const { return workers_.count(peer) != 0; }
+  /// A stopping worker (Heartbeat.stopping): it gets no more tasks, and its tasks go back to the
+  /// front of the queue for others, while the results of the copies it still computes count
+  /// (whichever copy answers first completes a task). Once it says none is `still_running` it is
+  /// forgotten, not counted as lost.
+  struct Stopping {
+    bool first = false;      // the first time it said so
+    std::size_t tasks = 0;   // the tasks it held then, now queued for others
+    bool forgotten = false;  // it holds nothing: no longer registered
+  };
+  Stopping worker_stopping(const PeerId& peer, std::uint32_t still_running);
   /// The worker_id the peer said Hello with; empty if the peer is unknown.
   std::string worker_id(const PeerId& peer) const;
 
@@ -119,6 +129,8 @@ class Scheduler {
   std::size_t in_flight_tasks() const;
   /// Registered workers that are quarantined.
   std::size_t quarantined_workers() const;
+  /// Registered workers that can be given a task: neither quarantined nor stopping.
+  std::size_t workers_taking_tasks() const;
   std::size_t queued_tasks() const { return queue_.size(); }
   std::size_t worker_count() const { return workers_.size(); }
   std::size_t total_slots() const;
@@ -134,6 +146,7 @@ class Scheduler {
     SteadyTime last_heartbeat_sent;
     std::set<std::uint64_t> in_flight;  // task ids
     unsigned strikes = 0;               // unusable results
+    bool stopping = false;              // said so in a heartbeat: no new tasks
     // (task, attempt) copies taken off this worker while it presumably still computes them: the
     // loser of a backup race, a copy whose lease ran out. Until it answers them (or dies) it is
     // not idle enough for a backup, whatever in_flight says.

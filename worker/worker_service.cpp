@@ -120,7 +120,7 @@ class WorkerSession {
                    end == SessionEnd::kRefused ? "refused this worker" : "not answering",
                    Seconds(backoff).count());
       if (!sleep_unless_stopped(backoff)) {
-        finish_after_stop(nullptr);
+        finish_after_stop(nullptr, Clock::duration::zero());
         return 0;
       }
       backoff = std::min(backoff * 2, options_.backoff_max);
@@ -206,7 +206,10 @@ class WorkerSession {
     auto next_heartbeat = Clock::now() + interval;
 
     for (;;) {
-      if (stop_.load()) return finish_after_stop(welcomed ? &dealer : nullptr);
+      if (stop_.load()) {
+        return finish_after_stop(welcomed ? &dealer : nullptr,
+                                 std::chrono::duration_cast<Clock::duration>(interval));
+      }
       const auto now = Clock::now();
       if (now - last_heard > interval * liveness) {
         const std::size_t dropped = pool_->drop_queued();
@@ -456,17 +459,41 @@ class WorkerSession {
   }
 
   // Stop taking tasks, let the running ones finish, report them, and end.
-  SessionEnd finish_after_stop(zmq::socket_t* dealer) {
+  // Finishes the running evaluations and sends their results. Its heartbeats say it is stopping
+  // (on a welcomed connection, every `interval`), so the master gives its tasks to others at once
+  // and still takes these results; before, it heard nothing for as long as they ran, declared the
+  // worker dead after its liveness, and dropped them as a stranger's. The last heartbeat, after
+  // the last result, says none is still running, and the master forgets it.
+  SessionEnd finish_after_stop(zmq::socket_t* dealer, Clock::duration interval) {
     const std::size_t dropped = pool_->drop_queued();
     spdlog::info("stopping: {} queued tasks dropped, waiting for {} running", dropped,
                  pool_->outstanding());
+    const auto say_stopping = [&] {
+      if (dealer == nullptr) return;
+      v1::Envelope heartbeat;
+      heartbeat.mutable_heartbeat()->set_stopping(true);
+      heartbeat.mutable_heartbeat()->set_still_running(
+          static_cast<std::uint32_t>(pool_->outstanding()));
+      send(*dealer, heartbeat);
+    };
+    say_stopping();
+    auto next_heartbeat = Clock::now() + interval;
     while (pool_->outstanding() > 0) {
       forward_results(dealer);
+      if (Clock::now() >= next_heartbeat) {
+        say_stopping();
+        next_heartbeat = Clock::now() + interval;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     std::array<zmq::pollitem_t, 1> items = {zmq::pollitem_t{results_.handle(), 0, ZMQ_POLLIN, 0}};
-    zmq::poll(items.data(), items.size(), std::chrono::milliseconds(50));
+    try {
+      zmq::poll(items.data(), items.size(), std::chrono::milliseconds(50));
+    } catch (const zmq::error_t& e) {
+      if (e.num() != EINTR) throw;  // a second Ctrl-C: the results are forwarded all the same
+    }
     forward_results(dealer);
+    say_stopping();
     return SessionEnd::kStopped;
   }
 

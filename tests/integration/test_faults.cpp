@@ -126,6 +126,50 @@ TEST_F(Faults, ALocalWorkerThatCannotBeRestartedForAWhileDoesNotEndTheRun) {
   expect_same_results(expected, out);
 }
 
+// A worker stopped (SIGTERM, as `docker compose stop` or a scaled-down Deployment sends) while it
+// evaluates finishes the evaluation, and its result counts: its heartbeats say it is stopping, so
+// the master gives its tasks to the other worker at once instead of waiting, and does not take
+// it for dead while it runs. Each evaluation takes 3.5 s, longer than the 3 s after which a
+// silent worker is declared dead: before, the master did just that, and dropped the result as a
+// stranger's.
+TEST_F(Faults, AStoppedWorkerFinishesItsEvaluationWhoseResultCounts) {
+  RunSpec spec;
+  spec.seed = 33;
+  spec.population = 2;
+  spec.generations = 2;
+  spec.delay_ms = 3500;
+  spec.local_workers = 0;
+  RunSpec reference = spec;
+  reference.delay_ms = 0;
+  reference.local_workers = 2;
+  const fs::path expected = reference_run("reference", reference);
+  ASSERT_FALSE(HasFailure());
+
+  const fs::path out = dir() / "run";
+  std::string endpoint;
+  auto master = start_bound_master(spec, out, endpoint);
+  ASSERT_FALSE(HasFailure());
+  auto stopped = start_remote_worker("stopped", endpoint);
+  auto other = start_remote_worker("other", endpoint);
+  // It has joined and been given the first generation's tasks (both, or one each).
+  ASSERT_TRUE(wait_until(
+      [&] { return count_occurrences(master->stderr_text(), "joined with 1 slots") >= 2; }, 20s))
+      << master->describe();
+  std::this_thread::sleep_for(1s);
+  stopped->signal(SIGTERM);
+  const ExitStatus status = stopped->wait(20s);
+  EXPECT_TRUE(status.ok()) << stopped->describe();
+  EXPECT_NE(stopped->stderr_text().find("waiting for 1 running"), std::string::npos)
+      << stopped->describe();
+  ASSERT_TRUE(master->wait(60s).ok()) << master->describe();
+  EXPECT_TRUE(other->wait(20s).ok()) << other->describe();
+  const std::string err = master->stderr_text();
+  EXPECT_NE(err.find("is stopping: its "), std::string::npos) << err;
+  EXPECT_NE(err.find("has stopped"), std::string::npos) << err;
+  EXPECT_EQ(service_counter(err, "lost").value_or(99), 0u) << err;
+  expect_same_results(expected, out);
+}
+
 TEST_F(Faults, RemoteWorkersJoiningLateServeTheRunAndExitOnShutdown) {
   RunSpec spec;
   spec.seed = 31;

@@ -408,5 +408,50 @@ TEST(Scheduler, NoBackupWhileTasksWaitOrWithoutAnotherWorkerOrWhenOff) {
   EXPECT_EQ(avoided.counters().backups, 0u);
 }
 
+// A worker that says it is stopping gets no more tasks; the tasks it held go to others at once,
+// while the result of the one it still computes counts (the first copy to answer wins); once it
+// says none is still running it is forgotten, not counted as lost.
+TEST(Scheduler, AStoppingWorkersTasksGoToOthersItsRunningResultCountsAndItIsForgotten) {
+  Scheduler s(settings());
+  s.worker_joined("a", "wa", 1, t0);
+  for (std::uint64_t id = 1; id <= 3; ++id) s.add_task(id);
+  ASSERT_EQ(s.dispatch(t0).size(), 2u);  // tasks 1 and 2 at a (1 slot, 2 a slot)
+  const Scheduler::Stopping said = s.worker_stopping("a", 1);  // runs 1, dropped 2
+  EXPECT_TRUE(said.first);
+  EXPECT_EQ(said.tasks, 2u);
+  EXPECT_FALSE(said.forgotten);
+  EXPECT_EQ(s.workers_taking_tasks(), 0u);
+  EXPECT_EQ(s.queued_tasks(), 3u);
+  EXPECT_TRUE(s.dispatch(t0).empty()) << "a stopping worker was given a task";
+
+  s.worker_joined("b", "wb", 1, t0);
+  const auto to_b = s.dispatch(t0);
+  ASSERT_EQ(to_b.size(), 2u);
+  EXPECT_EQ(to_b[0].task_id, 1u);  // a's tasks first, in order
+  EXPECT_EQ(to_b[1].task_id, 2u);
+  EXPECT_EQ(s.workers_taking_tasks(), 1u);
+  // a finishes task 1 before b: its result completes it, b's copy is late.
+  EXPECT_EQ(s.complete("a", 1, 0, t0 + seconds(1)), Completion::kCompleted);
+  EXPECT_EQ(s.complete("b", 1, to_b[0].attempt, t0 + seconds(2)), Completion::kLate);
+  EXPECT_FALSE(s.worker_stopping("a", 1).first);
+  EXPECT_TRUE(s.is_registered("a")) << "forgotten while it said one was still running";
+  EXPECT_TRUE(s.worker_stopping("a", 0).forgotten);
+  EXPECT_FALSE(s.is_registered("a"));
+  EXPECT_EQ(s.complete("b", 2, to_b[1].attempt, t0 + seconds(2)), Completion::kCompleted);
+  EXPECT_EQ(s.outstanding_tasks(), 1u);  // task 3, for b
+  EXPECT_EQ(s.counters().workers_lost, 0u);
+}
+
+TEST(Scheduler, AStoppingWorkerThatRunsNothingIsForgottenAtOnce) {
+  Scheduler s(settings());
+  s.worker_joined("a", "wa", 1, t0);
+  const Scheduler::Stopping said = s.worker_stopping("a", 0);
+  EXPECT_TRUE(said.first);
+  EXPECT_EQ(said.tasks, 0u);
+  EXPECT_TRUE(said.forgotten);
+  EXPECT_FALSE(s.is_registered("a"));
+  EXPECT_EQ(s.counters().workers_lost, 0u);
+}
+
 }  // namespace
 }  // namespace longjump
