@@ -184,8 +184,10 @@ class Run {
         return 0;
       }
     }
-    write_outputs(options_.out_dir, info_, state_.archive, state_.history, state_.failures);
-    write_service_facts(service, pool);
+    stop_unless_written("the run's outputs", [&] {
+      write_outputs(options_.out_dir, info_, state_.archive, state_.history, state_.failures);
+      write_service_facts(service, pool);
+    });
     if (service) {
       metrics_.publish(*service, true);
       const auto& counters = service->scheduler_counters();
@@ -391,7 +393,7 @@ class Run {
       ++state_.completed;
       save_generation();
     });
-    write_service_facts(service, pool);
+    stop_unless_written("service.json", [&] { write_service_facts(service, pool); });
     publish_generation(service);  // once history.csv has its row
     if (options_.report_every != 0 && state_.completed % options_.report_every == 0 &&
         state_.completed < config_.generations())
@@ -409,28 +411,38 @@ class Run {
       const CheckpointPayload payload = checkpoint_payload(config_, hash_, state_);
       store_.write(state_.completed, payload.parts(), *payload.cache_checksum);
     } catch (const std::exception& e) {
-      const auto kept = store_.files();
+      // A failed write leaves no partial file and the checkpoints before it as they were (the
+      // newest file need not be one of them: a rename done before a directory fsync failed).
       throw RunError(fmt::format(
-          "the checkpoint of generation {} was not written: {}. The run stops; {}. Free the space "
-          "(or fix the cause) and resume with: longjump-master --out {} --resume",
-          state_.completed, e.what(),
-          kept.empty() ? std::string("there is no earlier checkpoint")
-                       : "its newest checkpoint, " + kept.front().string() + ", is intact",
+          "the checkpoint of generation {} was not written: {}. The run stops; the checkpoints "
+          "written before it in {} are unchanged. Free the space (or fix the cause) and resume "
+          "with: longjump-master --out {} --resume",
+          state_.completed, e.what(), (options_.out_dir / "checkpoints").string(),
           options_.out_dir.string()));
+    }
+  }
+
+  // A result file that cannot be written stops the run like a checkpoint that cannot (above),
+  // saying how to go on: the checkpoint of the generation is written, and a resume writes the
+  // files again from it.
+  template <typename Write>
+  void stop_unless_written(const std::string& what, Write&& write) const {
+    try {
+      write();
+    } catch (const std::exception& e) {
+      throw RunError(fmt::format(
+          "{} of generation {} were not written: {}. The run stops; its checkpoint of that "
+          "generation is written, so resume with: longjump-master --out {} --resume",
+          what, state_.completed, e.what(), options_.out_dir.string()));
     }
   }
 
   // The checkpoint, then the output files; either failing stops the run (save_checkpoint).
   void save_generation() {
     save_checkpoint();
-    try {
+    stop_unless_written("the outputs", [&] {
       write_outputs(options_.out_dir, info_, state_.archive, state_.history, state_.failures);
-    } catch (const std::exception& e) {
-      throw RunError(fmt::format(
-          "the outputs of generation {} were not written: {}. The run stops; its checkpoint of "
-          "that generation is written, so resume with: longjump-master --out {} --resume",
-          state_.completed, e.what(), options_.out_dir.string()));
-    }
+    });
   }
 
   // The generation just completed (or resumed from) and its hypervolume, published at once.
