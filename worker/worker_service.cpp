@@ -185,6 +185,9 @@ class WorkerSession {
     waiting_for_config_.clear();
     requested_.clear();
     given_.clear();
+    // A refusal belongs to the master that sent the config: the one met next (another build,
+    // restarted) may send the same hash its own, matching config, so it is asked again.
+    unavailable_.clear();
     zmq::socket_t dealer(context_, zmq::socket_type::dealer);
     configure_socket(dealer);
     // A fresh identity per connection: the master may still hold the previous one as registered.
@@ -347,11 +350,18 @@ class WorkerSession {
     const std::string& hash = reply.config_hash();
     if (evaluators_.count(hash) != 0 || building_.count(hash) != 0 || retrying_.count(hash) != 0)
       return;
+    // Only a config this connection asked for is built: each build settles a bed in a thread of
+    // its own, which a master sending replies unasked could multiply without bound.
+    if (requested_.count(hash) == 0) {
+      spdlog::warn("dropped a ConfigReply for config {}, which this worker did not ask for",
+                   hash.substr(0, 80));
+      return;
+    }
     try {
       RunConfig effective = make_effective(reply.config());
-      if (config_hash(effective) != hash) {
-        refuse(hash, "the config the master sent does not match its hash " + hash +
-                         " here (another build of longjump?)");
+      if (const std::string here = config_hash(effective); here != hash) {
+        refuse(hash, "the config the master sent hashes to " + here + " here, not to its hash " +
+                         hash + " (another build of longjump?)");
         return;
       }
       start_build(hash, std::move(effective), Clock::duration::zero());

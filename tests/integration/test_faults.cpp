@@ -729,8 +729,23 @@ TEST_F(Faults, WorkerAnswersUnavailableForAConfigItCannotTake) {
   for (const auto& [id, result] : results) {
     EXPECT_EQ(result.status(), v1::UNAVAILABLE) << id;
     EXPECT_EQ(result.attempt(), 1u);
-    EXPECT_NE(result.error().find("does not match its hash"), std::string::npos) << result.error();
+    // Both hashes named: the one the master claimed, the one its config has here.
+    EXPECT_NE(result.error().find("hashes to " + config_hash(mismatched) +
+                                  " here, not to its hash " + hash),
+              std::string::npos)
+        << result.error();
   }
+  // A reply it never asked for is dropped, not built (each build settles a bed in a thread).
+  v1::Envelope unasked;
+  unasked.mutable_config_reply()->set_config_hash(config_hash(mismatched));
+  *unasked.mutable_config_reply()->mutable_config() = mismatched;
+  master.send(unasked);
+  EXPECT_TRUE(wait_until(
+      [&] {
+        return worker->stderr_text().find("which this worker did not ask for") != std::string::npos;
+      },
+      10s))
+      << worker->describe();
   EXPECT_TRUE(worker->running()) << worker->describe();
 }
 
