@@ -158,7 +158,13 @@ void write_file_atomically(const std::filesystem::path& path,
     }
   }
   if (::fsync(fd) != 0) give_up("cannot fsync");
-  ::close(fd);
+  // NFS may report a failed write only at close.
+  if (::close(fd) != 0) {
+    const int saved = errno;
+    ::unlink(tmp.c_str());
+    errno = saved;
+    fail_errno("cannot close", tmp);
+  }
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     const int saved = errno;
     ::unlink(tmp.c_str());

@@ -8,7 +8,10 @@
 // The lock goes with the process: the kernel drops it when the master exits or is killed, so a
 // crash leaves nothing to clean up; a record lock is not inherited by local workers (fork), and
 // the descriptor is close-on-exec. Record locks also hold on NFS, where shared run directories
-// of a cluster often live. Nothing else in the master may open DIR/.lock: closing any descriptor
+// of a cluster often live, where its lock manager works: mounted `nolock` or `local_lock=posix`
+// (Lustre's `localflock`), a lock holds on its node only, and two masters on two nodes would
+// not see each other; on NFSv3 a crashed node's lock stays until that client comes back, and a
+// master started elsewhere on its directory is refused, naming the dead holder. Nothing else in the master may open DIR/.lock: closing any descriptor
 // of the file would release the lock. `longjump-master report DIR` takes it too: it rewrites
 // report.html and solutions/, which a live run writes as well.
 #pragma once
