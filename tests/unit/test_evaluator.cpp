@@ -5,6 +5,8 @@
 #include <malloc.h>
 #include <sys/resource.h>
 
+#include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <string>
 
@@ -67,6 +69,40 @@ TEST(Evaluator, ALongJumpThatRunsOutOfMemoryIsUnavailableNotAFailure) {
   const EvaluationOutcome again = evaluator->evaluate(genome);
   ASSERT_TRUE(again.ok) << again.error;
   EXPECT_EQ(again.objectives, unlimited.objectives);
+}
+
+// max_evaluation_wall_time_s is read at every body step of a landing, whose step holds as many
+// sand steps as the config asks (here 500, some 10 ms a step): an evaluation is cut off within a
+// step or so of its limit (0.507-0.512 s for 0.5 s here). Before, the landing read it every 64
+// body steps like the flight, and ran on past it (0.94-0.98 s here).
+TEST(Evaluator, ALandingIsCutOffWithinABodyStepOfItsWallTimeLimit) {
+#if defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
+  GTEST_SKIP() << "a body step of this build (unoptimised, or under AddressSanitizer) can take "
+                  "longer than the margin the limit is held to; the release build checks it";
+#endif
+  RunConfig layered = load_preset("quick");
+  overlay(layered, parse_textproto("sand { window_length_m: 2.0 pit_depth_m: 0.3 "
+                                   "steps_per_contact: 1000 } "
+                                   "simulation { duration_s: 1.0 control_duration_s: 1.0 } "
+                                   "max_evaluation_wall_time_s: 0.5",
+                                   "test"));
+  const RunConfig effective = make_effective(layered);
+  const auto evaluator = make_evaluator(effective);
+  const std::string genome(problem_info(effective).layout.packed_bytes(), '\0');
+  const auto start = std::chrono::steady_clock::now();
+  const EvaluationOutcome cut = evaluator->evaluate(genome);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_FALSE(cut.ok);
+  EXPECT_NE(cut.error.find("max_evaluation_wall_time_s"), std::string::npos) << cut.error;
+  // In the landing: the sand is laid as the body nears it, from about 0.69 s.
+  const std::string at = "cut off at simulated t = ";
+  const std::size_t t = cut.error.find(at);
+  ASSERT_NE(t, std::string::npos) << cut.error;
+  EXPECT_GT(std::stod(cut.error.substr(t + at.size())), 0.65)
+      << "not in the landing: " << cut.error;
+  EXPECT_LT(wall_s, 0.5 + 0.15) << cut.error;
+  std::printf("cut off after %.3f s of wall time (limit 0.5 s): %s\n", wall_s, cut.error.c_str());
 }
 
 }  // namespace

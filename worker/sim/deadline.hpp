@@ -35,7 +35,8 @@ class Deadline {
     return why + "; a cut-off depends on the machine's speed";
   }
 
-  /// Body steps between two readings of the clock: a reading costs far less than 1/64 of a step.
+  /// Body steps of a flight between two readings of the clock: a reading costs far less than
+  /// 1/64 of a step. A landing reads it at every body step, which holds its sand steps.
   static constexpr std::uint64_t kCheckEvery = 64;
 
  private:

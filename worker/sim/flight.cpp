@@ -288,10 +288,12 @@ void record_sample(const BodyModel& model, double t_s, const std::vector<double>
   trace.axial_N.push_back(std::move(axial));
 }
 
-StepMonitor::StepMonitor(const BodyModel& model, FlightTrace* trace, const Deadline* deadline)
+StepMonitor::StepMonitor(const BodyModel& model, FlightTrace* trace, const Deadline* deadline,
+                         std::uint64_t deadline_every)
     : model_(model),
       trace_(trace),
       deadline_(deadline),
+      deadline_every_(std::max<std::uint64_t>(1, deadline_every)),
       trace_every_(std::max<std::uint64_t>(
           1, static_cast<std::uint64_t>(std::llround(model.trace_interval_s / model.body_dt_s)))),
       loaded_(load_joints(model)),
@@ -309,7 +311,7 @@ std::string StepMonitor::after_step(std::uint64_t step, double t0_s,
                                     const std::vector<double>& q_start, const BodyState& state,
                                     const BodyIntegrator& integrator, bool touched) {
   if (trace_ && step % trace_every_ == 0) record_sample(model_, t0_s, q_start, state, *trace_);
-  if (deadline_ && step % Deadline::kCheckEvery == 0 && deadline_->passed())
+  if (deadline_ && step % deadline_every_ == 0 && deadline_->passed())
     return deadline_->reason(t0_s);
   if (step + 1 == control_end_step_) {
     effort_captured_ = true;

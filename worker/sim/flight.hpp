@@ -99,10 +99,13 @@ Outcome simulate_flight(const BodyModel& model, const Controls& controls,
 /// flight and the landing.
 class StepMonitor {
  public:
-  StepMonitor(const BodyModel& model, FlightTrace* trace, const Deadline* deadline = nullptr);
+  /// `deadline_every`: body steps between two readings of the deadline's clock (a landing's step,
+  /// up to 10 000 sand steps, reads it at every one).
+  StepMonitor(const BodyModel& model, FlightTrace* trace, const Deadline* deadline = nullptr,
+              std::uint64_t deadline_every = Deadline::kCheckEvery);
   /// After integrator.step(state): `q_start` is the state's positions at the step's start, which
   /// its derived fields (reactions, forces) describe. Returns a reason if the state diverged, or
-  /// if the deadline has passed (read every Deadline::kCheckEvery steps).
+  /// if the deadline has passed (read every `deadline_every` steps).
   std::string after_step(std::uint64_t step, double t0_s, const std::vector<double>& q_start,
                          const BodyState& state, const BodyIntegrator& integrator, bool touched);
   double peak_joint_load_N() const { return peak_; }
@@ -119,6 +122,7 @@ class StepMonitor {
   const BodyModel& model_;
   FlightTrace* trace_;
   const Deadline* deadline_;
+  std::uint64_t deadline_every_;
   std::uint64_t trace_every_;
   std::vector<int> loaded_;  // hip, knee, ankle
   std::vector<MovingPeak> peaks_;

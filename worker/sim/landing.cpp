@@ -19,7 +19,9 @@ Outcome simulate_landing(const BodyModel& body, const SandModel& sand, const Con
   BodyState state = takeoff_state(body);
   BodyIntegrator integrator(body, controls, true);
   const std::size_t n_seg = body.segments.size();
-  StepMonitor monitor(body, trace ? &trace->body : nullptr, deadline);
+  // The deadline is read at every body step: each holds n_sub sand steps, and a config may make
+  // one take seconds.
+  StepMonitor monitor(body, trace ? &trace->body : nullptr, deadline, 1);
   std::vector<double> external(body.dof(), 0.0);
   std::vector<double> q_start(body.dof()), v_start(body.dof());
   std::vector<dem::KinematicCapsule> capsules(n_seg);
