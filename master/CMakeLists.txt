@@ -46,6 +46,7 @@ add_library(longjump_master STATIC
   local_workers.cpp
   master_service.cpp
   metrics_publisher.cpp
+  endpoint_file.cpp
   output_lock.cpp
   outputs.cpp
   refusal_log.cpp

@@ -1,6 +1,7 @@
 // longjump-master: runs an optimisation (docs/design.md §2).
 //   longjump-master [--config FILE] [--preset NAME] [--problem P] [--population N] ... [--out DIR]
 //                   [--resume | --resume-if-present] [--local-workers N] [--bind ENDPOINT]
+//                   [--endpoint-file FILE]
 //                   [--report-every N] [--metrics HOST:PORT] [--log-format text|json]
 //                   [--curve-secret-key FILE --curve-authorized DIR | --insecure]
 //   longjump-master report DIR [--jobs N]
@@ -135,6 +136,11 @@ int main(int argc, char** argv) {
   app.add_option("--bind", bind,
                  "endpoint to listen on (default tcp://127.0.0.1:* with local workers only); "
                  "beyond loopback it needs CURVE or --insecure");
+  std::string endpoint_file;
+  app.add_option("--endpoint-file", endpoint_file,
+                 "write the endpoint workers can connect to (tcp://HOST:PORT) to FILE once the "
+                 "run's directory is locked; removed when the master exits")
+      ->type_name("FILE");
   unsigned report_every = 5;
   app.add_option("--report-every", report_every,
                  "rewrite a light report.html (front, hypervolume) every N generations; 0: never")
@@ -245,6 +251,7 @@ int main(int argc, char** argv) {
     options.worker_log_level = log_level;
     options.worker_log_format = log_format_name;
     options.report_every = report_every;
+    options.endpoint_file = endpoint_file;
     options.metrics_address = metrics_address;
     return longjump::run_optimisation(effective, options);
   } catch (const longjump::ConfigError& e) {

@@ -35,6 +35,11 @@ struct RunOptions {
   std::string worker_log_level = "info";    // passed to local workers (warn under a status line)
   std::string worker_log_format = "text";   // passed to local workers
   std::string bind_endpoint;                // where the ROUTER binds
+  // --endpoint-file FILE: where the master writes the endpoint its workers can connect to
+  // (`tcp://HOST:PORT`, this machine's name for a wildcard address, the port bound), once it
+  // holds the output directory's lock; removed when it exits. Empty: none. For workers that
+  // find their master through a shared file system (deploy/slurm/task.sh).
+  std::filesystem::path endpoint_file;
   const std::atomic<bool>* stop = nullptr;  // set by SIGINT / SIGTERM
   // A light report.html (front and hypervolume) every this many generations; 0: none. The run
   // writes the full report (re-simulating the selected solutions) when it ends, whatever this is.

@@ -4,7 +4,8 @@
 # Arguments are the master's flags. Submit from the repository root (Slurm runs a copy of this
 # file, so task.sh and build/bin are found from $SLURM_SUBMIT_DIR), or set LONGJUMP_HOME and
 # LONGJUMP_BIN. The run goes to LONGJUMP_OUT (default results/slurm-<job id>, on the shared
-# filesystem); its `endpoint` file tells workers where the master listens (LONGJUMP_PORT, 5555),
+# filesystem); its `endpoint` file tells workers where the master listens (LONGJUMP_PORT, default
+# a free port),
 # and its curve/ directory holds the run's CURVE keys, made by task 0 (task.sh; README "Security").
 #
 # Five minutes before the time limit Slurm sends USR1 to this script (--signal=B:USR1@300); it
@@ -25,7 +26,9 @@ export LONGJUMP_HOME=${LONGJUMP_HOME:-${SLURM_SUBMIT_DIR:-$PWD}}
 export LONGJUMP_BIN=${LONGJUMP_BIN:-$LONGJUMP_HOME/build/bin}
 export LONGJUMP_OUT=${LONGJUMP_OUT:-$LONGJUMP_HOME/results/slurm-${SLURM_JOB_ID:?not in a Slurm job}}
 mkdir -p "$LONGJUMP_OUT"
-rm -f "$LONGJUMP_OUT/endpoint"  # a previous job's master, perhaps on another node
+# LONGJUMP_OUT/endpoint is written by the master once it holds the run's lock: one left by a
+# crashed master is replaced then, and that of a live run (this job submitted twice) is never
+# touched, since its master refuses the second one.
 
 time_is_up=0
 # shellcheck disable=SC2317  # reached through the trap

@@ -2,8 +2,12 @@
 # One task of longjump.sbatch (run by srun): task 0 is the master, the others are workers.
 #   task.sh [MASTER FLAGS...]   task 0: the master, on LONGJUMP_OUT; other tasks: a worker
 #   task.sh --worker            a worker only (workers.sbatch)
-# The master binds tcp://0.0.0.0:LONGJUMP_PORT and writes `host:port` to LONGJUMP_OUT/endpoint;
-# a worker waits for that file (up to LONGJUMP_WAIT_S, 600 s) and connects to it.
+# The master binds tcp://0.0.0.0:LONGJUMP_PORT (default: a free port the kernel picks, so that
+# runs whose masters share a node do not collide) and, once it holds the run directory's lock,
+# writes `tcp://host:port` to LONGJUMP_OUT/endpoint (--endpoint-file); a worker waits for that
+# file (up to LONGJUMP_WAIT_S, 600 s), connects to it, and stops when the file is gone or names
+# another master. A second master on the same directory (a job submitted again while the first
+# runs) is refused before it touches the file, so the live run keeps its workers.
 # CURVE (README "Security"): before it writes the endpoint, the master task makes the run's keys
 # in LONGJUMP_CURVE_DIR (default LONGJUMP_OUT/curve, on the shared filesystem, the user's alone):
 # master/ and worker/, each a pair from `longjump-master keygen` (kept across requeues), and
@@ -12,7 +16,7 @@
 set -euo pipefail
 : "${LONGJUMP_BIN:?}" "${LONGJUMP_OUT:?}"
 endpoint_file=$LONGJUMP_OUT/endpoint
-port=${LONGJUMP_PORT:-5555}
+port=${LONGJUMP_PORT:-*}
 curve=${LONGJUMP_CURVE_DIR:-$LONGJUMP_OUT/curve}
 # shellcheck source=SCRIPTDIR/wait_for_exit.sh
 source "$(dirname "${BASH_SOURCE[0]}")/wait_for_exit.sh"
@@ -41,14 +45,17 @@ if [ "${1:-}" != "--worker" ] && [ "${SLURM_PROCID:-0}" -eq 0 ]; then
     done
     cp "$curve/worker/public.key" "$curve/authorized/slurm-workers.key"
   )
-  printf '%s:%s\n' "$(hostname)" "$port" >"$endpoint_file.tmp"
-  mv "$endpoint_file.tmp" "$endpoint_file"
   status=0
   run_forwarding "$LONGJUMP_BIN/longjump-master" --out "$LONGJUMP_OUT" --resume-if-present \
-    --local-workers 0 --bind "tcp://0.0.0.0:$port" \
+    --local-workers 0 --bind "tcp://0.0.0.0:$port" --endpoint-file "$endpoint_file" \
     --curve-secret-key "$curve/master/secret.key" --curve-authorized "$curve/authorized" \
     "$@" || status=$?
-  rm -f "$endpoint_file"  # no worker should wait for a master that is gone
+  # The master removes its file when it ends; one that was killed (a crash, the OOM killer)
+  # could not, and no worker should wait for a master that is gone. A refused master (exit 2)
+  # never wrote it: the file is the live run's.
+  if [ "$status" -gt 128 ] && grep -q "^tcp://$(hostname):" "$endpoint_file" 2>/dev/null; then
+    rm -f "$endpoint_file"
+  fi
   exit "$status"
 fi
 
@@ -65,18 +72,25 @@ wait_for_endpoint() {
   done
 }
 
-# One worker for the master of the endpoint file. The master task removes the file once its
-# master has ended, however it ended (done, checkpointed, crashed, refused): the worker then
-# stops too, rather than retrying its connection, and holding the job's CPUs, until the time
-# limit. (A master that ends cleanly also sends Shutdown; one that crashed cannot.)
+# One worker for the master of the endpoint file. The file is removed once that master has
+# ended, however it ended (done, checkpointed, crashed), and replaced by the next master of the
+# run: the worker then stops too, rather than retrying its connection, and holding the job's
+# CPUs, until the time limit. (A master that ends cleanly also sends Shutdown; one that crashed
+# cannot.) `served` is the endpoint it served.
+served=""
 serve() {
+  served=$(head -n 1 "$endpoint_file")
   (
-    while [ -e "$endpoint_file" ]; do sleep 5; done
-    echo "longjump worker: $endpoint_file is gone (the master has ended): stopping" >&2
+    while [ "$(head -n 1 "$endpoint_file" 2>/dev/null)" = "$served" ]; do sleep 5; done
+    if [ -e "$endpoint_file" ]; then
+      echo "longjump worker: $endpoint_file names another master: stopping to serve it" >&2
+    else
+      echo "longjump worker: $endpoint_file is gone (the master has ended): stopping" >&2
+    fi
     kill -USR1 $$ 2>/dev/null || true
   ) &
   local watcher=$! status=0
-  run_forwarding "$LONGJUMP_BIN/longjump-worker" --connect "tcp://$(cat "$endpoint_file")" \
+  run_forwarding "$LONGJUMP_BIN/longjump-worker" --connect "$served" \
     --slots "${SLURM_CPUS_PER_TASK:-1}" \
     --curve-server-key "$curve/master/public.key" --curve-secret-key "$curve/worker/secret.key" ||
     status=$?
@@ -96,8 +110,15 @@ if [ "${1:-}" = "--worker" ]; then
     echo "longjump worker: the master stopped before the end of the run: waiting for its return" >&2
   done
 fi
-# A worker task of the run's own job ends with its master: the requeued job starts its own.
-wait_for_endpoint || exit 1
-status=0
-serve || status=$?
-exit "$status"
+# A worker task of the run's own job ends with its master: the requeued job starts its own. It
+# serves on only if the file names another master (a previous job's, left by a crash, replaced
+# by this job's).
+while :; do
+  wait_for_endpoint || exit 1
+  status=0
+  serve || status=$?
+  if [ "$status" -ne 0 ] || [ "$stopping" -eq 1 ] || [ ! -s "$endpoint_file" ] ||
+    [ "$(head -n 1 "$endpoint_file")" = "$served" ]; then
+    exit "$status"
+  fi
+done

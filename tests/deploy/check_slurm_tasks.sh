@@ -28,10 +28,26 @@ w1=$!
 SLURM_PROCID=0 "$task" --worker >"$tmp/worker2.log" 2>&1 &
 w2=$!
 sleep 1
-SLURM_PROCID=0 "$task" "${run[@]}" --benchmark-delay-ms 5 >"$tmp/master.log" 2>&1 &
+SLURM_PROCID=0 "$task" "${run[@]}" --benchmark-delay-ms 20 >"$tmp/master.log" 2>&1 &
 master=$!
 wait_for 5 test -s "$LONGJUMP_OUT/endpoint" || fail "no endpoint file"
-grep -qx "$(hostname):$LONGJUMP_PORT" "$LONGJUMP_OUT/endpoint" || fail "endpoint is not host:port"
+grep -qx "tcp://$(hostname):$LONGJUMP_PORT" "$LONGJUMP_OUT/endpoint" ||
+  fail "endpoint is not tcp://host:port"
+endpoint_before=$(cat "$LONGJUMP_OUT/endpoint")
+# The same run submitted again while it runs (its job requeued and pending, taken for failed):
+# the second master is refused by the run's lock before it touches the endpoint file, so the
+# live run keeps its workers (on a port of its own, as on another node). (Before, the second
+# task rewrote the file and removed it on its refusal, and every worker of the live run stopped.)
+status=0
+LONGJUMP_PORT='' SLURM_PROCID=0 "$task" "${run[@]}" >"$tmp/second.log" 2>&1 || status=$?
+[ "$status" -eq 2 ] || fail "a second master on the live run's directory exited $status, not 2"
+grep -q "is in use by another longjump-master" "$tmp/second.log" ||
+  fail "the second master did not say the run is in use"
+[ "$(cat "$LONGJUMP_OUT/endpoint" 2>/dev/null)" = "$endpoint_before" ] ||
+  fail "the second master's task changed the live run's endpoint file"
+sleep 6  # longer than the workers' watch of the file; the run (about 12 s) goes on
+{ kill -0 "$w1" && kill -0 "$w2"; } 2>/dev/null || fail "a worker stopped for the second master"
+grep -q "done: " "$tmp/master.log" && fail "the run ended before the workers were checked"
 wait_for 60 reached || fail "the master did not reach generation 5"
 # The job's time limit: its tasks get SIGTERM (not the workers.sbatch worker, w2: its own job).
 kill -TERM "$master" "$w1"
@@ -73,11 +89,14 @@ wait "$w2" || fail "the --worker task failed"
 # worker tasks then stop within seconds instead of retrying until the job's time limit.
 export LONGJUMP_OUT=$tmp/crashed
 mkdir -p "$LONGJUMP_OUT"
+unset LONGJUMP_PORT  # a free port of the kernel's choice, named in the endpoint file
 SLURM_PROCID=0 "$task" "${run[@]}" --benchmark-delay-ms 5 >"$tmp/master.log" 2>&1 &
 master=$!
 SLURM_PROCID=1 "$task" >"$tmp/worker1.log" 2>&1 &
 w1=$!
 wait_for 60 reached || fail "the third master did not reach generation 5"
+grep -Eqx "tcp://$(hostname):[0-9]+" "$LONGJUMP_OUT/endpoint" ||
+  fail "the endpoint of a master on a free port is not tcp://host:port"
 pkill -KILL -P "$master" -x longjump-master || fail "no longjump-master under the master task"
 status=0
 wait "$master" || status=$?
