@@ -21,7 +21,7 @@ mkdir -p "$LONGJUMP_OUT"
 fail() { echo "check_slurm_tasks: $*"; for f in "$tmp"/*.log; do echo "== $f"; tail -n 20 "$f"; done; exit 1; }
 # Waits up to $1 s for "$2" (a command) to succeed.
 wait_for() { local t=$1; shift; for ((i = 0; i < t * 10; i++)); do "$@" && return 0; sleep 0.1; done; return 1; }
-reached() { grep -Eq '^generation ([5-9]|[1-9][0-9])/' "$tmp/master.log"; }
+reached() { grep -Eq '^generation ([5-9]|[1-9][0-9])/' "$tmp/master.log" 2>/dev/null; }
 
 SLURM_PROCID=1 "$task" >"$tmp/worker1.log" 2>&1 &
 w1=$!
@@ -70,6 +70,7 @@ for f in "$curve/master/secret.key" "$curve/worker/secret.key"; do
 done
 keys_before=$(cat "$curve"/*/secret.key)
 
+rm -f "$tmp/master.log"
 SLURM_PROCID=0 "$task" "${run[@]}" >"$tmp/master.log" 2>&1 &
 master=$!
 SLURM_PROCID=1 "$task" >"$tmp/worker1.log" 2>&1 &
@@ -90,6 +91,7 @@ wait "$w2" || fail "the --worker task failed"
 export LONGJUMP_OUT=$tmp/crashed
 mkdir -p "$LONGJUMP_OUT"
 unset LONGJUMP_PORT  # a free port of the kernel's choice, named in the endpoint file
+rm -f "$tmp/master.log"  # the finished run's: `reached` must not read it before the new one starts
 SLURM_PROCID=0 "$task" "${run[@]}" --benchmark-delay-ms 5 >"$tmp/master.log" 2>&1 &
 master=$!
 SLURM_PROCID=1 "$task" >"$tmp/worker1.log" 2>&1 &
