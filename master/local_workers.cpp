@@ -115,12 +115,6 @@ void LocalWorkerPool::supervise() {
   }
 }
 
-void LocalWorkerPool::restart_all() {
-  for (const pid_t pid : pids_) {
-    if (pid != 0) kill(pid, SIGTERM);
-  }
-}
-
 void LocalWorkerPool::stop(std::chrono::milliseconds grace) {
   for (const pid_t pid : pids_) {
     if (pid != 0) kill(pid, SIGTERM);

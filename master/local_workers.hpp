@@ -30,9 +30,6 @@ class LocalWorkerPool {
   void supervise();
   /// SIGTERM to all, wait up to `grace`, then SIGKILL whatever is left.
   void stop(std::chrono::milliseconds grace);
-  /// SIGTERM to every live worker, which supervise() then restarts: new processes, which the
-  /// master meets as new workers (a quarantined one starts again with no strikes).
-  void restart_all();
 
   const std::vector<pid_t>& pids() const { return pids_; }
   unsigned restarts() const { return restarts_; }

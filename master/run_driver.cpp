@@ -339,10 +339,7 @@ class Run {
     const auto quiet_interval = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(options_.quiet_progress_interval_s));
     hooks.tick = [&] {
-      if (pool) {
-        restart_local_workers_if_all_quarantined(*service, *pool);
-        pool->supervise();
-      }
+      if (pool) pool->supervise();
       if (service) metrics_.publish(*service);
       if (status_ && Clock::now() >= next_status) status();  // the ETA and workers move on
       if (!status_ && options_.quiet_progress_interval_s > 0 &&
@@ -448,26 +445,6 @@ class Run {
     stop_unless_written("the outputs", [&] {
       write_outputs(options_.out_dir, info_, state_.archive, state_.history, state_.failures);
     });
-  }
-
-  // A quarantined worker gets no task for the rest of its life, and with every worker
-  // quarantined the run would wait for good. Local workers are this master's own processes: they
-  // are started again (at most once a minute), and the new processes join with no strikes. A
-  // worker that keeps failing (memory too short for the config on every try) is then quarantined
-  // again, once a minute, with the warnings saying why; remote workers are left to their owner.
-  void restart_local_workers_if_all_quarantined(const MasterService& service,
-                                                LocalWorkerPool& pool) {
-    const Scheduler& scheduler = service.scheduler();
-    const auto now = Clock::now();
-    if (scheduler.quarantined_workers() == 0 || scheduler.workers_taking_tasks() > 0 ||
-        now < next_quarantine_restart_)
-      return;
-    next_quarantine_restart_ = now + std::chrono::minutes(1);
-    spdlog::warn(
-        "every worker that could take a task is quarantined ({} of {}): restarting the {} local "
-        "workers",
-        scheduler.quarantined_workers(), scheduler.worker_count(), pool.pids().size());
-    pool.restart_all();
   }
 
   // The generation just completed (or resumed from) and its hypervolume, published at once.
@@ -691,7 +668,6 @@ class Run {
   FailureTally tally_;
   std::shared_ptr<StatusLine> status_;                  // on a terminal only
   mutable Clock::time_point last_said_ = Clock::now();  // the last line on stdout
-  Clock::time_point next_quarantine_restart_{};
   // Declared in this order so that the server, which reads the board, stops first.
   MetricsBoard metrics_board_;
   MetricsPublisher metrics_;
