@@ -2,7 +2,8 @@
 #   docker compose -f docker/docker-compose.yml up --build --scale worker=4
 #   LONGJUMP_PRESET=zdt1 LONGJUMP_SEED=7 docker compose -f docker/docker-compose.yml up --scale worker=2
 # Results and checkpoints go to the named volume `results`, in /data/results/<preset>-seed<S>.
-# LONGJUMP_PRESET (default quick), LONGJUMP_PROBLEM, LONGJUMP_GENERATIONS and LONGJUMP_SEED (default:
+# LONGJUMP_PRESET (default quick, or LONGJUMP_PROBLEM's own preset), LONGJUMP_PROBLEM,
+# LONGJUMP_GENERATIONS and LONGJUMP_SEED (default:
 # the preset's) choose the run, LONGJUMP_SLOTS the evaluations per worker (default 1),
 # LONGJUMP_LOG_FORMAT the logs of both (text, the default, or json). The master serves Prometheus
 # metrics at http://master:9555/metrics, to a Prometheus on the compose network. Stopping the
@@ -31,13 +32,17 @@ services:
     build: {context: .., dockerfile: docker/Dockerfile}
     image: longjump:latest
     # A flag always overrides the preset, so only the variables that are set become flags (a
-    # shell's ${VAR:+...}: compose files have no such form). --out defaults to
-    # /data/results/<preset>-seed<S>, one run per preset and seed.
+    # shell's ${VAR:+...}: compose files have no such form). With neither LONGJUMP_PRESET nor
+    # LONGJUMP_PROBLEM the preset is quick; with LONGJUMP_PROBLEM alone, the master takes that
+    # problem's own preset. --out defaults to /data/results/<preset>-seed<S>, one run per preset
+    # and seed.
     command:
       - sh
       - -c
       - >-
-        exec longjump-master --preset "$$LONGJUMP_PRESET"
+        preset=$$LONGJUMP_PRESET;
+        [ -n "$$preset" ] || [ -n "$$LONGJUMP_PROBLEM" ] || preset=quick;
+        exec longjump-master $${preset:+--preset "$$preset"}
         $${LONGJUMP_PROBLEM:+--problem "$$LONGJUMP_PROBLEM"}
         $${LONGJUMP_GENERATIONS:+--generations "$$LONGJUMP_GENERATIONS"}
         $${LONGJUMP_SEED:+--seed "$$LONGJUMP_SEED"}
@@ -47,7 +52,7 @@ services:
     depends_on:
       keys: {condition: service_completed_successfully}
     environment:
-      LONGJUMP_PRESET: ${LONGJUMP_PRESET:-quick}
+      LONGJUMP_PRESET: ${LONGJUMP_PRESET:-}
       LONGJUMP_PROBLEM: ${LONGJUMP_PROBLEM:-}
       LONGJUMP_GENERATIONS: ${LONGJUMP_GENERATIONS:-}
       LONGJUMP_SEED: ${LONGJUMP_SEED:-}

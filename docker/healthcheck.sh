@@ -44,7 +44,13 @@ http_get() {
   printf '%s %s' "$status" "$last"
 }
 
-procs=(/proc/[0-9]*/comm)
+# A container of one master and its local workers (the image's embedded example) is the master's:
+# it is probed first, whatever the order of the PIDs.
+procs=()
+for comm in /proc/[0-9]*/comm; do
+  [ "$(cat "$comm" 2>/dev/null)" = longjump-master ] && procs+=("$comm")
+done
+procs+=(/proc/[0-9]*/comm)
 if [ $# -gt 0 ]; then
   [[ $1 =~ ^[0-9]+$ && -r /proc/$1/comm ]] || { echo "no process $1 (allowed: a PID)"; exit 1; }
   procs=("/proc/$1/comm")

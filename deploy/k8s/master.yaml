@@ -64,10 +64,14 @@ spec:
         runAsNonRoot: true
         runAsUser: 10001
         runAsGroup: 10001
+        seccompProfile: {type: RuntimeDefault}  # Pod Security "restricted"
         fsGroup: 10001  # the PVC writable by the image's user
       containers:
         - name: master
           image: longjump
+          # A locally loaded or pushed image is used as it is: with the tag `latest` the default
+          # would pull it from Docker Hub, where there is none.
+          imagePullPolicy: IfNotPresent
           # Results in /data/results/<preset>-seed<S> (the image's working directory is /data).
           args:
             - longjump-master
@@ -92,6 +96,7 @@ spec:
             exec:
               command: [/usr/local/bin/longjump-healthcheck]
             periodSeconds: 10
+            timeoutSeconds: 10  # its TCP and HTTP probes wait up to 3 s each
           # Alive: its event loop turns (GET /healthz answers 503 once it has not published for
           # a minute: a stuck master, whose ZeroMQ port would still accept connections). It
           # stays 200 while the finished run re-simulates its report.
@@ -101,10 +106,12 @@ spec:
               port: metrics
             initialDelaySeconds: 20
             periodSeconds: 30
+            timeoutSeconds: 5  # a client that says nothing holds one of the two threads 2 s
             failureThreshold: 3
           securityContext:
             allowPrivilegeEscalation: false
             readOnlyRootFilesystem: true
+            capabilities: {drop: [ALL]}
           volumeMounts:
             - {name: results, mountPath: /data}
             - {name: curve-master, mountPath: /etc/longjump/curve/master, readOnly: true}

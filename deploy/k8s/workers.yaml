@@ -23,10 +23,14 @@ spec:
         runAsNonRoot: true
         runAsUser: 10001
         runAsGroup: 10001
+        seccompProfile: {type: RuntimeDefault}  # Pod Security "restricted"
         fsGroup: 10001  # the key files readable by the image's user
       containers:
         - name: worker
           image: longjump
+          # A locally loaded or pushed image is used as it is: with the tag `latest` the default
+          # would pull it from Docker Hub, where there is none.
+          imagePullPolicy: IfNotPresent
           args:
             - longjump-worker
             - --connect=tcp://longjump-master:5555
@@ -43,9 +47,11 @@ spec:
             exec:
               command: [/usr/local/bin/longjump-healthcheck]
             periodSeconds: 15
+            timeoutSeconds: 10  # its TCP probe waits up to 3 s
           securityContext:
             allowPrivilegeEscalation: false
             readOnlyRootFilesystem: true
+            capabilities: {drop: [ALL]}
           volumeMounts:
             - {name: curve-worker, mountPath: /etc/longjump/curve/worker, readOnly: true}
       volumes:

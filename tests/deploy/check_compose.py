@@ -43,12 +43,13 @@ check(master.get("restart") == "on-failure", "master: restarted on a crash only"
 # The command as the container runs it: compose writes a literal $ as $$.
 environment = {k: str(v) for k, v in master.get("environment", {}).items()}
 command = [a.replace("$$", "$") for a in master["command"]]
-check(command[:2] == ["sh", "-c"] and command[2].startswith("exec longjump-master "),
-      "master: sh -c 'exec longjump-master ...'")
+check(command[:2] == ["sh", "-c"] and "exec longjump-master " in command[2],
+      "master: sh -c '... exec longjump-master ...'")
 script = command[2].replace("exec longjump-master ", "printf '%s\\n' ", 1)
 argv = subprocess.run(["sh", "-c", script], env=environment, check=True,
                       capture_output=True, text=True).stdout.split("\n")[:-1]
-expected = ["--preset", preset or "quick"]
+# The preset: the one given; with a problem alone, none (the master takes the problem's own).
+expected = ["--preset", preset] if preset else [] if problem else ["--preset", "quick"]
 for flag, value in (("--problem", problem), ("--generations", generations), ("--seed", seed)):
     if value:
         expected += [flag, value]

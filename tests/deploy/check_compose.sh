@@ -11,4 +11,6 @@ env -u LONGJUMP_PRESET -u LONGJUMP_PROBLEM -u LONGJUMP_GENERATIONS -u LONGJUMP_S
 LONGJUMP_PRESET=zdt1 LONGJUMP_PROBLEM=zdt1 LONGJUMP_GENERATIONS=9 LONGJUMP_SEED=7 \
   LONGJUMP_LOG_FORMAT=json docker-compose -f "$compose" config |
   /usr/bin/python3 "$here/check_compose.py" zdt1 zdt1 9 7 json
+env -u LONGJUMP_PRESET LONGJUMP_PROBLEM=zdt2 docker-compose -f "$compose" config |
+  /usr/bin/python3 "$here/check_compose.py" "" zdt2 "" "" ""
 echo "docker-compose.yml: ok"

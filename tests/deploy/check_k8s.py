@@ -86,6 +86,13 @@ for name, pod, container in (("master", master_pod, mc), ("worker", worker_pod, 
     check("readinessProbe" in container, f"{name}: a readiness probe")
     security = pod["spec"].get("securityContext", {})
     check(security.get("runAsNonRoot") is True, f"{name}: runAsNonRoot")
+    # Pod Security "restricted": the runtime's seccomp profile, no capabilities.
+    check(security.get("seccompProfile", {}).get("type") == "RuntimeDefault",
+          f"{name}: seccompProfile RuntimeDefault")
+    check(container.get("securityContext", {}).get("capabilities", {}).get("drop") == ["ALL"],
+          f"{name}: capabilities drop ALL")
+    # The base's image tag is `latest`, which Kubernetes would otherwise always pull.
+    check(container.get("imagePullPolicy") == "IfNotPresent", f"{name}: imagePullPolicy IfNotPresent")
     check(security.get("runAsUser") == user, f"{name}: runAsUser {user}, the image's USER")
 check("livenessProbe" in mc, "master: a liveness probe")
 # A stuck master's ZeroMQ port still accepts connections: liveness must ask its event loop.
