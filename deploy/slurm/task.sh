@@ -26,13 +26,18 @@ source "$(dirname "${BASH_SOURCE[0]}")/run_complete.sh"
 # Runs "$@" in the background and passes SIGTERM/SIGINT on (and sets `stopping`): this shell is
 # the task Slurm signals, and it must outlive the program to clean up after it. USR1 (the
 # endpoint watcher below: the master has ended) stops the program without `stopping`.
+# `child` is global, and empty once the program has ended: a signal can come after (a job
+# cancelled while this task cleans up) and its trap must not name a variable out of scope.
 stopping=0
+child=""
 run_forwarding() {
   "$@" &
-  local pid=$! status=0
-  trap 'stopping=1; kill -TERM "$pid" 2>/dev/null || true' TERM INT
-  trap 'kill -TERM "$pid" 2>/dev/null || true' USR1
-  wait_for_exit "$pid" && status=0 || status=$?
+  child=$!
+  local status=0
+  trap 'stopping=1; [ -z "$child" ] || kill -TERM "$child" 2>/dev/null || true' TERM INT
+  trap '[ -z "$child" ] || kill -TERM "$child" 2>/dev/null || true' USR1
+  wait_for_exit "$child" && status=0 || status=$?
+  child=""
   return "$status"
 }
 
@@ -59,10 +64,16 @@ if [ "${1:-}" != "--worker" ] && [ "${SLURM_PROCID:-0}" -eq 0 ]; then
   exit "$status"
 fi
 
-# Waits (up to LONGJUMP_WAIT_S, 600 s) for the master's endpoint; false if none came.
+# The endpoint file's first line, or nothing if it is gone. Read once for each decision: the
+# master removes the file when it ends, at any moment between two reads.
+endpoint_now() { head -n 1 "$endpoint_file" 2>/dev/null || true; }
+
+# Waits (up to LONGJUMP_WAIT_S, 600 s) for the master's endpoint and sets `endpoint` to it;
+# false if none came.
+endpoint=""
 wait_for_endpoint() {
   local waited=0
-  until [ -s "$endpoint_file" ]; do
+  until endpoint=$(endpoint_now) && [ -n "$endpoint" ]; do
     if [ "$waited" -ge "${LONGJUMP_WAIT_S:-600}" ]; then
       echo "longjump worker: no master endpoint in $endpoint_file after $waited s" >&2
       return 1
@@ -79,9 +90,9 @@ wait_for_endpoint() {
 # cannot.) `served` is the endpoint it served.
 served=""
 serve() {
-  served=$(head -n 1 "$endpoint_file")
+  served=$endpoint
   (
-    while [ "$(head -n 1 "$endpoint_file" 2>/dev/null)" = "$served" ]; do sleep 5; done
+    while [ "$(endpoint_now)" = "$served" ]; do sleep 5; done
     if [ -e "$endpoint_file" ]; then
       echo "longjump worker: $endpoint_file names another master: stopping to serve it" >&2
     else
@@ -112,13 +123,16 @@ if [ "${1:-}" = "--worker" ]; then
 fi
 # A worker task of the run's own job ends with its master: the requeued job starts its own. It
 # serves on only if the file names another master (a previous job's, left by a crash, replaced
-# by this job's).
+# by this job's). (Its master ending removes the file: read twice, once to see it is there and
+# once to see what it names, the file could go in between, and the worker then waited 600 s for
+# a master that had finished the run.)
 while :; do
   wait_for_endpoint || exit 1
   status=0
   serve || status=$?
-  if [ "$status" -ne 0 ] || [ "$stopping" -eq 1 ] || [ ! -s "$endpoint_file" ] ||
-    [ "$(head -n 1 "$endpoint_file")" = "$served" ]; then
+  now=$(endpoint_now)
+  if [ "$status" -ne 0 ] || [ "$stopping" -eq 1 ] || [ -z "$now" ] || [ "$now" = "$served" ] ||
+    run_complete; then
     exit "$status"
   fi
 done
