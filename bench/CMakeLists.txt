@@ -1,5 +1,5 @@
 add_executable(bench_body bench_body.cpp)
-target_link_libraries(bench_body PRIVATE longjump_sim benchmark::benchmark)
+target_link_libraries(bench_body PRIVATE longjump_problems benchmark::benchmark)
 longjump_target_warnings(bench_body)
 
 add_executable(bench_dem bench_dem.cpp)
@@ -7,7 +7,7 @@ target_link_libraries(bench_dem PRIVATE longjump_sim benchmark::benchmark benchm
 longjump_target_warnings(bench_dem)
 
 add_executable(bench_landing bench_landing.cpp)
-target_link_libraries(bench_landing PRIVATE longjump_sim benchmark::benchmark)
+target_link_libraries(bench_landing PRIVATE longjump_problems benchmark::benchmark)
 longjump_target_warnings(bench_landing)
 
 add_executable(bench_spea2 bench_spea2.cpp)

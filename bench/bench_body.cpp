@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "common/config.hpp"
+#include "worker/model_config.hpp"
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/flight.hpp"
 
@@ -13,7 +14,7 @@ using namespace longjump;
 sim::BodyModel paper_model() {
   RunConfig c = load_preset("paper-case1");
   c.mutable_sand()->set_mode(v1::NONE);
-  return sim::build_body_model(make_effective(c));
+  return build_body_model(make_effective(c));
 }
 
 void BM_BodyStep(benchmark::State& bench) {

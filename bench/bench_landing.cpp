@@ -7,6 +7,7 @@
 #include <chrono>
 
 #include "common/config.hpp"
+#include "worker/model_config.hpp"
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/flight.hpp"
 #include "worker/sim/jump.hpp"
@@ -26,15 +27,15 @@ RunConfig case1(v1::SandMode mode) {
 void BM_SettleBed(benchmark::State& bench) {
   const RunConfig c = case1(v1::FLOATING);
   std::size_t particles = 0;
-  for (auto _ : bench) particles = sim::build_sand_model(c).block.particles.size();
+  for (auto _ : bench) particles = build_sand_model(c).block.particles.size();
   bench.counters["particles"] = static_cast<double>(particles);
 }
 BENCHMARK(BM_SettleBed)->Iterations(1)->Unit(benchmark::kSecond);
 
 void landing(benchmark::State& bench, v1::SandMode mode) {
   const RunConfig c = case1(mode);
-  const sim::BodyModel body = sim::build_body_model(c);
-  const sim::SandModel sand = sim::build_sand_model(c);
+  const sim::BodyModel body = build_body_model(c);
+  const sim::SandModel sand = build_sand_model(c);
   const sim::Controls zero = sim::constant_controls(body, 0.0);
   sim::Outcome out;
   for (auto _ : bench) out = sim::simulate_landing(body, sand, zero, nullptr, true);
@@ -60,8 +61,8 @@ BENCHMARK(BM_Case1EvaluationFull)->Iterations(1)->Unit(benchmark::kSecond);
 // surface element, so nothing but the body to step.
 void BM_Case1EvaluationResistiveForce(benchmark::State& bench) {
   const RunConfig c = case1(v1::RFT);
-  const sim::BodyModel body = sim::build_body_model(c);
-  const sim::SandModel sand = sim::build_sand_model(c);
+  const sim::BodyModel body = build_body_model(c);
+  const sim::SandModel sand = build_sand_model(c);
   const sim::Controls zero = sim::constant_controls(body, 0.0);
   sim::Outcome out;
   for (auto _ : bench) out = sim::simulate_jump(body, &sand, zero, nullptr);

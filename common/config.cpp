@@ -42,7 +42,7 @@ class CollectFirstError : public pb::io::ErrorCollector {
 }
 
 std::string format_double(double v) {
-  return field_value_text(v);
+  return shortest_number_text(v);
 }
 
 template <typename T>
@@ -243,25 +243,18 @@ void fail_field(const std::string& field, const std::string& value, const std::s
   throw ConfigError(field + " = " + value + " is not allowed (allowed: " + allowed + ")");
 }
 
-std::string field_value_text(double value) {
-  // The shortest text that reads back to the same double: 0.04, not 0.040000000000000001.
-  char buffer[32];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  if (error != std::errc()) return "?";
-  return std::string(buffer, end);
-}
-
 void require_positive(const std::string& field, double v) {
-  if (!(v > 0) || !std::isfinite(v)) fail_field(field, field_value_text(v), "a finite number > 0");
+  if (!(v > 0) || !std::isfinite(v))
+    fail_field(field, shortest_number_text(v), "a finite number > 0");
 }
 
 void require_non_negative(const std::string& field, double v) {
   if (!(v >= 0) || !std::isfinite(v))
-    fail_field(field, field_value_text(v), "a finite number >= 0");
+    fail_field(field, shortest_number_text(v), "a finite number >= 0");
 }
 
 void require_finite(const std::string& field, double v) {
-  if (!std::isfinite(v)) fail_field(field, field_value_text(v), "a finite number");
+  if (!std::isfinite(v)) fail_field(field, shortest_number_text(v), "a finite number");
 }
 
 RunConfig parse_textproto(std::string_view text, std::string_view source) {

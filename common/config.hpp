@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/number_text.hpp"
 #include "longjump/v1/config.pb.h"
 
 namespace longjump {
@@ -30,8 +31,6 @@ class ConfigError : public std::runtime_error {
 /// Throws the ConfigError every bad field gets: "FIELD = VALUE is not allowed (allowed: ...)".
 [[noreturn]] void fail_field(const std::string& field, const std::string& value,
                              const std::string& allowed);
-/// A number as the messages show it: every digit needed to read it back.
-std::string field_value_text(double value);
 /// Checks shared by the model builders; each throws via fail_field naming the field.
 void require_positive(const std::string& field, double value);      // finite and > 0
 void require_non_negative(const std::string& field, double value);  // finite and >= 0

@@ -19,10 +19,6 @@ std::size_t benchmark_variable_count(v1::Problem p) {
   }
 }
 
-std::size_t control_point_count(double control_duration_s, double control_spacing_s) {
-  return static_cast<std::size_t>(std::llround(control_duration_s / control_spacing_s)) + 1;
-}
-
 ProblemInfo problem_info(const RunConfig& effective) {
   ProblemInfo info;
   info.layout.bits_per_gene = effective.bits_per_gene();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/config.hpp"
+#include "common/control_points.hpp"
 #include "common/genome.hpp"
 
 namespace longjump {
@@ -19,10 +20,6 @@ struct ProblemInfo {
 };
 
 ProblemInfo problem_info(const RunConfig& effective);
-
-/// The long jump's spline knots per muscle: t = 0, spacing, ..., control_duration (paper: 7 at
-/// 0.2 s over 1.2 s). The genome's length and the simulation's controls both come from here.
-std::size_t control_point_count(double control_duration_s, double control_spacing_s);
 
 /// Decision variables of a benchmark problem (ZDT1-3: 30, ZDT4, ZDT6: 10, DTLZ2: 12); 0 for any
 /// other problem.

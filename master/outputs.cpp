@@ -1,22 +1,14 @@
 #include "master/outputs.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <numeric>
 
 #include "common/genome.hpp"
+#include "common/number_text.hpp"
 #include "master/checkpoint_store.hpp"
 
 namespace longjump {
-
-std::string format_number(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[64];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
-}
 
 std::string archive_csv(const ProblemInfo& info, const std::vector<v1::Evaluation>& archive) {
   std::vector<std::size_t> order(archive.size());
@@ -39,9 +31,9 @@ std::string archive_csv(const ProblemInfo& info, const std::vector<v1::Evaluatio
     csv += std::to_string(++rank);
     for (std::size_t o = 0; o < info.objective_columns.size(); ++o) {
       const bool has = member.valid() && static_cast<int>(o) < member.objectives_size();
-      csv += "," + (has ? format_number(member.objectives(static_cast<int>(o))) : "nan");
+      csv += "," + (has ? shortest_number_text(member.objectives(static_cast<int>(o))) : "nan");
     }
-    csv += "," + format_number(member.fitness()) + "," + to_hex(member.genome()) + "\n";
+    csv += "," + shortest_number_text(member.fitness()) + "," + to_hex(member.genome()) + "\n";
   }
   return csv;
 }
@@ -52,8 +44,8 @@ std::string history_csv(const std::vector<v1::HistoryRow>& history) {
   for (const auto& row : history) {
     csv += std::to_string(row.generation()) + "," + std::to_string(row.evaluations()) + "," +
            std::to_string(row.cache_hits()) + "," + std::to_string(row.failed()) + "," +
-           format_number(row.hypervolume()) + "," + std::to_string(row.archive_size()) + "," +
-           format_number(std::round(row.elapsed_s() * 1000.0) / 1000.0) + "," +
+           shortest_number_text(row.hypervolume()) + "," + std::to_string(row.archive_size()) +
+           "," + shortest_number_text(std::round(row.elapsed_s() * 1000.0) / 1000.0) + "," +
            std::to_string(row.backups()) + "\n";
   }
   return csv;

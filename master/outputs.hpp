@@ -17,9 +17,6 @@
 
 namespace longjump {
 
-/// Shortest decimal text that reads back to the same double ("nan", "inf", "-inf" otherwise).
-std::string format_number(double value);
-
 /// archive.csv: one row per member sorted by objectives (as minimised, then genome); columns
 /// rank, the objective columns, fitness, genome (hex). Failed members last, objectives "nan".
 std::string archive_csv(const ProblemInfo& info, const std::vector<v1::Evaluation>& archive);

@@ -22,7 +22,7 @@ endfunction()
 function(longjump_simulation_test name)
   cmake_parse_arguments(ARG "" "SUITE" "SOURCES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE longjump_sim GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE longjump_problems GTest::gtest GTest::gtest_main)
   longjump_target_warnings(${name})
   gtest_discover_tests(${name} TEST_FILTER "${ARG_SUITE}.*" PROPERTIES LABELS simulation
     DISCOVERY_TIMEOUT 60 TEST_LIST ${name}_tests)

@@ -1,9 +1,10 @@
 find_package(Eigen3 REQUIRED NO_MODULE)
 
-# The simulation library: no I/O. Benchmark problems, and the musculoskeletal body.
+# The simulation library: the musculoskeletal body, its muscles and the sand, on plain structs.
+# No I/O and no protobuf: it links Eigen alone, so that an include of a generated message (or of
+# common/config.hpp) here does not compile. The config's side is model_config.hpp's builders.
 add_library(longjump_sim STATIC
   sim/activation_spline.cpp
-  sim/benchmark_problems.cpp
   sim/dem/dem_world.cpp
   sim/dem/pair_forces.cpp
   sim/dem/pair_forces_avx2.cpp
@@ -18,10 +19,9 @@ add_library(longjump_sim STATIC
   sim/muscle.cpp
   sim/rft.cpp
   sim/rft_landing.cpp
-  sim/sand_model.cpp
   sim/sand_pit.cpp)
 target_include_directories(longjump_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(longjump_sim PUBLIC longjump_common Eigen3::Eigen)
+target_link_libraries(longjump_sim PUBLIC Eigen3::Eigen)
 longjump_target_warnings(longjump_sim)
 # The disk-pair kernels (sim/dem/pair_forces.cpp). Their 32-byte lane vectors pass by value
 # between internal, inlined functions, so GCC's note that such a call has another ABI with AVX
@@ -37,10 +37,16 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|i.86")
 endif()
 
 # The problems behind one Evaluator interface, and validate_problem: what both binaries need of a
-# problem beyond common/problem_info (its genome and objectives). The master validates every config
+# problem beyond common/problem_info (its genome and objectives): the benchmark problems, the
+# builders of the simulation's models from a config, and the outcome's objectives. The master validates every config
 # with it (and tests/fuzz every fuzzed one) and can evaluate in process with it
 # (master/in_process_evaluator.hpp); the worker serves it. No service code of either side is here.
-add_library(longjump_problems STATIC evaluator.cpp)
+add_library(longjump_problems STATIC
+  benchmark_problems.cpp
+  body_model_config.cpp
+  evaluator.cpp
+  objective_values.cpp
+  sand_model_config.cpp)
 target_include_directories(longjump_problems PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(longjump_problems PUBLIC longjump_sim longjump_common)
 longjump_target_warnings(longjump_problems)

@@ -8,7 +8,9 @@
 #include "common/genome.hpp"
 #include "common/problem_info.hpp"
 #include "common/wire_limits.hpp"
-#include "worker/sim/benchmark_problems.hpp"
+#include "worker/benchmark_problems.hpp"
+#include "worker/model_config.hpp"
+#include "worker/objective_values.hpp"
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/deadline.hpp"
 #include "worker/sim/jump.hpp"
@@ -29,8 +31,8 @@ class BenchmarkEvaluator final : public Evaluator {
     EvaluationOutcome out;
     try {
       const Bits bits = unpack_bits(packed_genome, layout_.total_bits());
-      const auto x = sim::genes_to_variables(problem_, decode_unit_genes(bits, layout_));
-      out.objectives = sim::evaluate_benchmark(problem_, x);
+      const auto x = genes_to_variables(problem_, decode_unit_genes(bits, layout_));
+      out.objectives = evaluate_benchmark(problem_, x);
       out.ok = true;
       out.counters.set_steps(1);
     } catch (const std::exception& e) {
@@ -64,12 +66,12 @@ class BenchmarkEvaluator final : public Evaluator {
 class LongjumpEvaluator final : public Evaluator {
  public:
   explicit LongjumpEvaluator(const RunConfig& effective)
-      : model_(sim::build_body_model(effective)),
+      : model_(build_body_model(effective)),
         layout_(problem_info(effective).layout),
         objectives_(effective.objectives().begin(), effective.objectives().end()),
         limit_s_(effective.max_evaluation_wall_time_s()) {
     // The settled bed is built here, once per config: never per evaluation.
-    if (effective.sand().mode() != v1::NONE) sand_.emplace(sim::build_sand_model(effective));
+    if (effective.sand().mode() != v1::NONE) sand_.emplace(build_sand_model(effective));
   }
 
   EvaluationOutcome evaluate(std::string_view packed_genome) const override {
@@ -85,7 +87,7 @@ class LongjumpEvaluator final : public Evaluator {
       out.counters.set_steps(jump.steps);
       out.counters.set_particle_steps(jump.particle_steps);
       out.counters.set_contacts(jump.contacts);
-      sim::ObjectiveValues values = sim::objective_values(jump, objectives_);
+      ObjectiveValues values = objective_values(jump, objectives_);
       if (!values.ok()) {
         out.error = std::move(values.error);
         return out;
@@ -122,9 +124,9 @@ void validate_problem(const RunConfig& effective) {
     make_evaluator(effective);
     return;
   }
-  sim::build_body_model(effective);
+  build_body_model(effective);
   // Every sand number is checked, but the bed is not settled here: that is the workers' job.
-  if (effective.sand().mode() != v1::NONE) sim::build_sand_model(effective, false);
+  if (effective.sand().mode() != v1::NONE) build_sand_model(effective, false);
 }
 
 v1::Result to_result(const EvaluationOutcome& outcome, std::uint64_t task_id, std::uint32_t attempt,

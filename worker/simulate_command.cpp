@@ -14,6 +14,8 @@
 #include "worker/coordinate_table.hpp"
 #include "worker/evaluator.hpp"
 #include "worker/landing_figure.hpp"
+#include "worker/model_config.hpp"
+#include "worker/objective_values.hpp"
 #include "worker/sand_vtk_writer.hpp"
 #include "worker/sim/jump.hpp"
 #include "worker/sto_writer.hpp"
@@ -118,7 +120,7 @@ int run_simulate(const SimulateOptions& options) {
                       " is not allowed (allowed: longjump)");
   }
   validate_problem(effective);
-  const sim::BodyModel model = sim::build_body_model(effective);
+  const sim::BodyModel model = build_body_model(effective);
   const sim::Controls controls = controls_for(options, effective, model);
 
   sim::LandingTrace trace;
@@ -126,13 +128,13 @@ int run_simulate(const SimulateOptions& options) {
   // (a worker settles once per config).
   std::optional<sim::SandModel> sand;
   if (effective.sand().mode() != v1::NONE) {
-    sand.emplace(sim::build_sand_model(effective));
+    sand.emplace(build_sand_model(effective));
     trace.frame_interval_s = effective.simulation().sand_frame_interval_s();
   }
   const auto start = std::chrono::steady_clock::now();
   const sim::Outcome r = sim::simulate_jump(model, sand ? &*sand : nullptr, controls, &trace);
   const std::vector<int> wanted(effective.objectives().begin(), effective.objectives().end());
-  const sim::ObjectiveValues values = sim::objective_values(r, wanted);
+  const ObjectiveValues values = objective_values(r, wanted);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -166,7 +168,7 @@ int run_simulate(const SimulateOptions& options) {
     }
   }
 
-  // Status and reason as the optimiser would record them (sim::objective_values); the
+  // Status and reason as the optimiser would record them (objective_values); the
   // objectives by name even when it failed, for whoever is looking into why.
   nlohmann::ordered_json j;
   j["status"] = values.ok() ? "OK" : "FAILED";
@@ -174,7 +176,7 @@ int run_simulate(const SimulateOptions& options) {
   nlohmann::ordered_json objectives = nlohmann::ordered_json::object();
   const ProblemInfo info = problem_info(effective);
   for (std::size_t i = 0; i < wanted.size(); ++i)
-    objectives[info.objective_columns[i]] = sim::objective_value(r, wanted[i]);
+    objectives[info.objective_columns[i]] = objective_value(r, wanted[i]);
   j["objectives"] = objectives;
   j["first_contact"] = {{"touched_down", r.touched},
                         {"time_s", r.first_contact_time_s},

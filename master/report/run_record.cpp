@@ -15,7 +15,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// "nan" and "inf" as archive.csv writes them (format_number), else the shortest round-trip text.
+// "nan" and "inf" as archive.csv writes them (shortest_number_text), else the shortest round-trip
+// text.
 double parse_double(const std::string& text, const std::string& where) {
   if (text == "nan") return std::numeric_limits<double>::quiet_NaN();
   if (text == "inf") return std::numeric_limits<double>::infinity();

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "worker/model_config.hpp"
 #include "worker/sim/landing.hpp"
 
 namespace longjump::sim::testing_pits {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/config.hpp"
+#include "worker/model_config.hpp"
 #include "worker/sim/sand_model.hpp"
 #include "worker/sim/sand_pit.hpp"
 

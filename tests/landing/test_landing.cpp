@@ -14,6 +14,7 @@
 #include "common/problem_info.hpp"
 #include "common/rng.hpp"
 #include "tests/landing/shifted_pits.hpp"
+#include "worker/model_config.hpp"
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/flight.hpp"
 #include "worker/sim/jump.hpp"

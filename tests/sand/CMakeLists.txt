@@ -7,7 +7,7 @@ longjump_simulation_test(test_granular_laws SUITE GranularLaws SOURCES test_gran
 # Not a test: the sled and the landing on shifted pits with config overrides, for the studies of
 # bench/RESULTS.md ("The contacts' stiffness").
 add_executable(probe_sand probe_sand.cpp sand_lab.cpp ../landing/shifted_pits.cpp)
-target_link_libraries(probe_sand PRIVATE longjump_sim)
+target_link_libraries(probe_sand PRIVATE longjump_problems)
 longjump_target_warnings(probe_sand)
 # The resistive-force pit (sand.mode RFT) against the same laws: milliseconds, no bed.
 longjump_simulation_test(test_rft_laws SUITE RftLaws SOURCES test_rft_laws.cpp)

@@ -8,6 +8,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "worker/model_config.hpp"
+
 namespace longjump::sim::lab {
 namespace {
 

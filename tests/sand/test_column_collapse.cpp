@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "common/config.hpp"
+#include "worker/model_config.hpp"
 #include "worker/sim/dem/dem_world.hpp"
 #include "worker/sim/dem/settled_bed.hpp"
 #include "worker/sim/sand_model.hpp"
@@ -50,8 +51,7 @@ double fitted_slope(const std::vector<double>& x, const std::vector<double>& h) 
 }
 
 Flanks collapse(std::uint64_t seed) {
-  const SandModel sand =
-      longjump::sim::build_sand_model(make_effective(load_preset("paper-case1")));
+  const SandModel sand = longjump::build_sand_model(make_effective(load_preset("paper-case1")));
   BedSpec spec = sand.bed_spec;
   spec.length_m = kWidth;
   spec.depth_m = kHeight;

@@ -19,6 +19,7 @@
 #include "common/config.hpp"
 #include "tests/sand/scaling_laws.hpp"
 #include "tests/sand/sled_target.hpp"
+#include "worker/model_config.hpp"
 #include "worker/sim/rft.hpp"
 #include "worker/sim/sand_model.hpp"
 

@@ -16,11 +16,11 @@ target_compile_definitions(test_fuzz_inputs PRIVATE
   LONGJUMP_FUZZ_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz")
 longjump_test(test_curve LABEL unit SOURCES test_curve_keys.cpp test_curve_allow_list.cpp
   LIBS longjump_master)
-longjump_test(test_benchmark_problems LABEL unit SOURCES test_benchmark_problems.cpp LIBS longjump_sim)
+longjump_test(test_benchmark_problems LABEL unit SOURCES test_benchmark_problems.cpp LIBS longjump_problems)
 longjump_test(test_muscle LABEL unit SOURCES test_muscle.cpp test_activation_spline.cpp LIBS longjump_sim)
-longjump_test(test_body LABEL unit SOURCES test_body.cpp LIBS longjump_sim)
+longjump_test(test_body LABEL unit SOURCES test_body.cpp LIBS longjump_problems)
 longjump_test(test_dem LABEL unit SOURCES test_dem.cpp LIBS longjump_sim)
-longjump_test(test_sand_bed LABEL unit SOURCES test_sand_bed.cpp LIBS longjump_sim)
+longjump_test(test_sand_bed LABEL unit SOURCES test_sand_bed.cpp LIBS longjump_problems)
 longjump_test(test_capsule_contact LABEL unit SOURCES test_capsule_contact.cpp LIBS longjump_sim)
 longjump_test(test_rft LABEL unit SOURCES test_rft.cpp LIBS longjump_sim)
 # The report's pure parts; its page is read back with libxml2 (deploy/install-deps.sh).

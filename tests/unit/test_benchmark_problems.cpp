@@ -4,9 +4,9 @@
 #include <numbers>
 #include <vector>
 
-#include "worker/sim/benchmark_problems.hpp"
+#include "worker/benchmark_problems.hpp"
 
-namespace longjump::sim {
+namespace longjump {
 namespace {
 
 // On the Pareto-optimal set of ZDT1-4 and ZDT6, x_2..x_n take their optimal values (0 for ZDT1-3
@@ -81,4 +81,4 @@ TEST(Benchmarks, WrongSizesAndProblemsThrow) {
 }
 
 }  // namespace
-}  // namespace longjump::sim
+}  // namespace longjump

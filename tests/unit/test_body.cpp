@@ -11,6 +11,8 @@
 
 #include "common/config.hpp"
 #include "common/problem_info.hpp"
+#include "worker/model_config.hpp"
+#include "worker/objective_values.hpp"
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/body_state.hpp"
 #include "worker/sim/deadline.hpp"
@@ -86,7 +88,7 @@ Integration integrate(const BodyModel& m, const Controls& controls, BodyState s,
   return r;
 }
 
-// Objectives are mapped in one place (sim::objective_values), which never passes a non-finite
+// Objectives are mapped in one place (objective_values), which never passes a non-finite
 // one as a result: the master would drop it as unusable and strike every worker that sent it.
 TEST(Body, ANonFiniteObjectiveIsAFailureNamingIt) {
   Outcome landed;

@@ -4,6 +4,7 @@
 
 #include "common/config.hpp"
 #include "common/envelope.hpp"
+#include "common/number_text.hpp"
 #include "common/rng.hpp"
 #include "master/outputs.hpp"
 
@@ -98,10 +99,10 @@ TEST(Outputs, NumbersRoundTripExactly) {
   for (int i = 0; i < 10000; ++i) {
     const double v =
         (rng.uniform01() - 0.5) * std::pow(10.0, static_cast<double>(rng.below(40)) - 20);
-    EXPECT_EQ(std::stod(format_number(v)), v);
+    EXPECT_EQ(std::stod(shortest_number_text(v)), v);
   }
-  EXPECT_EQ(format_number(0.5), "0.5");
-  EXPECT_EQ(format_number(std::nan("")), "nan");
+  EXPECT_EQ(shortest_number_text(0.5), "0.5");
+  EXPECT_EQ(shortest_number_text(std::nan("")), "nan");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include "common/config.hpp"
 #include "tests/support/lab_bed.hpp"
+#include "worker/model_config.hpp"
 #include "worker/sim/dem/dem_world.hpp"
 #include "worker/sim/dem/settled_bed.hpp"
 #include "worker/sim/sand_model.hpp"
@@ -255,7 +256,7 @@ TEST(SandBed, TheResistiveForcePitHasNoBedAndItsLawIsChecked) {
   c.mutable_sand()->set_mode(v1::RFT);
   c.mutable_sand()->set_rft_scale_n_per_m3(3e5);
   const SandModel rft = build_sand_model(c);  // settles nothing: no disks
-  EXPECT_EQ(rft.mode, v1::RFT);
+  EXPECT_EQ(rft.mode, SandMode::kRft);
   EXPECT_TRUE(rft.block.particles.x.empty());
   EXPECT_EQ(rft.rft.scale_N_per_m3, 3e5);
   EXPECT_EQ(rft.pit_start_m, c.sand().pit_start_m());

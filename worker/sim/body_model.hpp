@@ -1,13 +1,14 @@
 // The immutable musculoskeletal model (MuJoCo's mjModel): segments, joints, muscles and the
-// take-off state, built once from a RunConfig and shared read-only by every evaluation.
+// take-off state, built once from a RunConfig (build_body_model, worker/model_config.hpp) and
+// shared read-only by every evaluation.
 //
 // Coordinates are maximal: each segment i has q = (x, y, phi), its centre of mass and its angle,
 // phi = 0 in the rest posture (upright standing, docs/model.md). The segment's axis points along
 // rest_direction + phi. Joints are revolute constraints between a point of the parent and a point
 // of the child; the joint angle is phi_child - phi_parent.
 //
-// Must never: hold per-evaluation state, or do I/O. Construction validates every number and
-// throws ConfigError naming the field.
+// Must never: hold per-evaluation state, do I/O, or know the config's protobuf types (the
+// builder validates every number and names the field of a bad one).
 #pragma once
 
 #include <algorithm>
@@ -15,8 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "common/config.hpp"
-#include "common/problem_info.hpp"
+#include "common/control_points.hpp"
 #include "worker/sim/muscle.hpp"
 #include "worker/sim/unset.hpp"
 
@@ -109,9 +109,6 @@ struct BodyModel {
   int segment_index(const std::string& name) const;  // -1 if none
   int joint_index(const std::string& name) const;    // -1 if none
 };
-
-/// Builds and validates the model of an effective longjump config.
-BodyModel build_body_model(const RunConfig& effective);
 
 /// A point's world position, given the segment's coordinates (x, y, phi) and its local point.
 Vec2 world_point(const Segment& segment, const double* q_segment, const Vec2& local);

@@ -5,10 +5,7 @@
 // Must never: do I/O, or throw on a diverging state (that is a failed outcome with a reason).
 #pragma once
 
-#include <span>
-#include <string>
 #include <string_view>
-#include <vector>
 
 #include "worker/sim/body_model.hpp"
 #include "worker/sim/deadline.hpp"
@@ -27,17 +24,5 @@ inline constexpr std::string_view kNoTouchdownReason =
 /// `deadline`, if given, cuts the evaluation off (FAILED, with its reason) once it has passed.
 Outcome simulate_jump(const BodyModel& body, const SandModel* sand, const Controls& controls,
                       LandingTrace* trace, const Deadline* deadline = nullptr);
-
-/// One objective's value (a v1::Objective): J1, J2 or J3 of the outcome, failed or not.
-double objective_value(const Outcome& outcome, int objective);
-
-/// The optimiser's view of an outcome: the objective values in the order of `objectives`
-/// (v1::Objective values), or, if it failed or never came down, the reason and no values.
-struct ObjectiveValues {
-  std::string error;
-  std::vector<double> values;
-  bool ok() const { return error.empty(); }
-};
-ObjectiveValues objective_values(const Outcome& outcome, std::span<const int> objectives);
 
 }  // namespace longjump::sim

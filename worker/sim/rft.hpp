@@ -55,7 +55,7 @@ struct Alpha {
 Alpha generic_alpha(double cos_beta, double sin_beta, double cos_gamma, double sin_gamma);
 
 /// The law of one config (sand.rft_*, whose defaults and sources are in
-/// worker/sim/sand_model.cpp's rft_law).
+/// worker/sand_model_config.cpp's rft_law).
 struct Law {
   double scale_N_per_m3 = 0;  // zeta
   double dynamic_coefficient = 0;

@@ -8,13 +8,14 @@
 // the column entering at its front is block column k mod columns, settled (docs/design.md §1,
 // paper section III-B).
 //
-// Must never: hold per-evaluation state, or do I/O.
+// Must never: hold per-evaluation state, do I/O, or know the config's protobuf types (the
+// builder, build_sand_model in worker/model_config.hpp, fills it from sand.* and names the field of
+// a bad value).
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
-#include "common/config.hpp"
 #include "worker/sim/dem/capsule_contact.hpp"
 #include "worker/sim/dem/settled_bed.hpp"
 #include "worker/sim/rft.hpp"
@@ -44,8 +45,12 @@ struct BodySandContact {
   }
 };
 
+/// The pit's kind (sand.mode; with no sand there is no SandModel): the paper's floating window of
+/// disks, the whole pit of disks (for validation), or the resistive-force law (no disks).
+enum class SandMode { kFloating, kFull, kRft };
+
 struct SandModel {
-  v1::SandMode mode = v1::NONE;
+  SandMode mode = SandMode::kFloating;
   dem::ContactParams contact;
   BodySandContact body;
   rft::Law rft;           // RFT: the resistive-force law (no bed, no disks)
@@ -66,10 +71,5 @@ struct SandModel {
   double block_length_m() const { return block.length_m; }
   double depth_m() const { return block.depth_m; }
 };
-
-/// Builds the sand of an effective longjump config with sand.mode FLOATING or FULL, settling the
-/// bed unless `settle` is false (validation only), or RFT (no bed). Throws ConfigError naming the
-/// field.
-SandModel build_sand_model(const RunConfig& effective, bool settle = true);
 
 }  // namespace longjump::sim

@@ -27,7 +27,7 @@ void append_column(const SandModel& m, long k, dem::Particles& p) {
 dem::Particles initial_particles(const SandModel& m, long first_column, std::size_t& front_count) {
   const dem::Particles& block = m.block.particles;
   dem::Particles p;
-  if (m.mode == v1::FULL) {
+  if (m.mode == SandMode::kFull) {
     const auto tiles = static_cast<long>(std::llround(m.pit_length_m / m.block_length_m()));
     for (long t = 0; t < tiles; ++t) {
       for (std::size_t i = 0; i < block.size(); ++i) {
@@ -59,7 +59,7 @@ SandPit::SandPit(const SandModel& model, double rear_x_m)
       first_column_(rear_column_for(model, rear_x_m)),
       world_(model.contact, model.gravity_mps2, {},
              initial_particles(model, first_column_, front_count_)) {
-  if (model_.mode == v1::FLOATING) world_.set_frozen(front_members(), true);
+  if (model_.mode == SandMode::kFloating) world_.set_frozen(front_members(), true);
   set_walls();
   world_.set_capsule_law(model_.body.law);  // the body's segments, set by the landing each step
   // A mark is made in the sand, not on a grain in flight: a disk counts up to one largest radius
@@ -76,18 +76,18 @@ std::vector<std::uint32_t> SandPit::front_members() const {
 }
 
 double SandPit::rear_x_m() const {
-  if (model_.mode == v1::FULL) return model_.pit_start_m;
+  if (model_.mode == SandMode::kFull) return model_.pit_start_m;
   return model_.pit_start_m + static_cast<double>(first_column_) * model_.column_width_m;
 }
 
 double SandPit::front_x_m() const {
-  if (model_.mode == v1::FULL) return model_.pit_start_m + model_.pit_length_m;
+  if (model_.mode == SandMode::kFull) return model_.pit_start_m + model_.pit_length_m;
   return rear_x_m() + model_.block_length_m();
 }
 
 void SandPit::set_walls() {
   const double floor_y = -model_.depth_m();
-  if (model_.mode == v1::FULL) {
+  if (model_.mode == SandMode::kFull) {
     world_.set_walls({{0, floor_y, 0, 1},
                       {model_.pit_start_m, 0, 1, 0},
                       {model_.pit_start_m + model_.pit_length_m, 0, -1, 0}});
@@ -147,7 +147,7 @@ std::size_t SandPit::follow(std::span<const dem::KinematicCapsule> body, double 
 }
 
 std::size_t SandPit::follow(double body_front_x_m, double body_rear_x_m, double t_s) {
-  if (model_.mode != v1::FLOATING) return 0;
+  if (model_.mode != SandMode::kFloating) return 0;
   std::size_t moved = 0;
   const auto columns = static_cast<long>(model_.columns);
   while (front_x_m() < body_front_x_m + model_.window_lead_m &&
@@ -202,7 +202,7 @@ std::string SandPit::escaped() const {
 }
 
 std::string SandPit::behind_window(std::span<const dem::KinematicCapsule> body) const {
-  if (model_.mode != v1::FLOATING) return {};
+  if (model_.mode != SandMode::kFloating) return {};
   const double rear = rear_x_m();
   for (const dem::KinematicCapsule& c : body) {
     for (const auto& [x, y] : {std::pair{c.ax, c.ay}, std::pair{c.bx, c.by}}) {

@@ -90,7 +90,5 @@ LawConstants law_constants(const ContactParams& p);
 void validate_contact_params(const ContactParams& p);
 /// Throws std::invalid_argument "field = value is not allowed (allowed: ...)" unless ok.
 void check_field(bool ok, const std::string& field, double value, const std::string& allowed);
-/// The shortest text that reads back to the same double (1.1e-05, 0.04, nan).
-std::string shortest_text(double value);
 
 }  // namespace longjump::sim::dem

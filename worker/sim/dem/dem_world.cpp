@@ -1,26 +1,20 @@
 #include "worker/sim/dem/dem_world.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "common/number_text.hpp"
 #include "worker/sim/dem/contact_law_lanes.hpp"
 
 namespace longjump::sim::dem {
 
-std::string shortest_text(double value) {
-  char buffer[32];
-  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return error == std::errc() ? std::string(buffer, end) : "?";
-}
-
 void check_field(bool ok, const std::string& field, double value, const std::string& allowed) {
   if (!ok) {
-    throw std::invalid_argument(field + " = " + shortest_text(value) +
+    throw std::invalid_argument(field + " = " + shortest_number_text(value) +
                                 " is not allowed (allowed: " + allowed + ")");
   }
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/number_text.hpp"
 #include "common/rng.hpp"
 
 namespace longjump::sim::dem {
@@ -64,7 +65,7 @@ void validate_bed_spec(const BedSpec& spec) {
               "a finite number");
   check_field(spec.settle_time_limit_s >= 0 && spec.settle_time_limit_s <= kMaxSettleTimeS,
               "sand.settle_time_limit_s", spec.settle_time_limit_s,
-              "from 0 to " + shortest_text(kMaxSettleTimeS));
+              "from 0 to " + shortest_number_text(kMaxSettleTimeS));
   check_field(spec.settle_speed_mps > 0 && std::isfinite(spec.settle_speed_mps),
               "sand.settle_speed_mps", spec.settle_speed_mps, "a finite number > 0");
   check_field(spec.pour_friction >= 0 && std::isfinite(spec.pour_friction), "sand.pour_friction",
@@ -82,14 +83,15 @@ void validate_bed_spec(const BedSpec& spec) {
   const double disks = most_disks(spec.length_m, spec.depth_m, spec.min_radius_m);
   check_field(disks <= kMaxBedDisks, "sand.min_radius_m", spec.min_radius_m,
               "radii that leave at most 1e6 disks in the bed (this one, " +
-                  shortest_text(spec.length_m) + " m by " + shortest_text(spec.depth_m) +
-                  " m, would hold up to " + std::to_string(static_cast<long long>(disks)) +
+                  shortest_number_text(spec.length_m) + " m by " +
+                  shortest_number_text(spec.depth_m) + " m, would hold up to " +
+                  std::to_string(static_cast<long long>(disks)) +
                   "); or a shorter sand.window_length_m or sand.pit_depth_m");
   // The pour's step is the bed's own, longer by 1/sqrt(pour_stiffness_scale); the settling at
   // the real stiffness takes the bed's step.
   const double steps = spec.settle_time_limit_s / bed_time_step_s(spec);
   check_field(steps <= kMaxSettleSteps, "sand.settle_time_limit_s", spec.settle_time_limit_s,
-              "at most 1e8 steps of the bed's " + shortest_text(bed_time_step_s(spec)) +
+              "at most 1e8 steps of the bed's " + shortest_number_text(bed_time_step_s(spec)) +
                   " s (t_c / 20 of its lightest disks): a shorter limit, softer contacts "
                   "(sand.normal_stiffness_N_per_m) or larger disks");
 }

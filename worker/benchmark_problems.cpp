@@ -1,4 +1,4 @@
-#include "worker/sim/benchmark_problems.hpp"
+#include "worker/benchmark_problems.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -7,7 +7,7 @@
 
 #include "common/problem_info.hpp"
 
-namespace longjump::sim {
+namespace longjump {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -90,4 +90,4 @@ std::vector<double> evaluate_benchmark(v1::Problem problem, std::span<const doub
   throw std::invalid_argument("problem " + std::to_string(problem) + " is not a benchmark");
 }
 
-}  // namespace longjump::sim
+}  // namespace longjump

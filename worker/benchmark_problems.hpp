@@ -15,7 +15,7 @@
 
 #include "longjump/v1/config.pb.h"
 
-namespace longjump::sim {
+namespace longjump {
 
 /// Lower and upper bound of decision variable i (0-based) of the problem.
 std::pair<double, double> benchmark_bounds(v1::Problem problem, std::size_t i);
@@ -27,4 +27,4 @@ std::vector<double> evaluate_benchmark(v1::Problem problem, std::span<const doub
 /// Maps genes in [0, 1] into the problem's box.
 std::vector<double> genes_to_variables(v1::Problem problem, std::span<const double> genes);
 
-}  // namespace longjump::sim
+}  // namespace longjump

@@ -1,11 +1,19 @@
-#include "worker/sim/sand_model.hpp"
-
+// build_sand_model (worker/model_config.hpp): sand.* of a RunConfig, checked and copied into
+// sim::SandModel, and its bed settled.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
-namespace longjump::sim {
+#include "worker/model_config.hpp"
+
+namespace longjump {
+
+using sim::SandMode;
+using sim::SandModel;
+namespace dem = sim::dem;
+namespace rft = sim::rft;
 namespace {
 
 // Bounds on what one evaluation can cost, whatever the config: a sand step resolves a contact in
@@ -15,7 +23,7 @@ constexpr double kMaxStepsPerContact = 1000;
 constexpr double kMaxSandStepsPerBodyStep = 1e4;
 
 [[noreturn]] void fail(const std::string& field, double value, const std::string& allowed) {
-  fail_field(field, field_value_text(value), allowed);
+  fail_field(field, shortest_number_text(value), allowed);
 }
 
 // The resistive-force law (sand.rft_*), checked in every mode: a bad value is an error wherever it
@@ -47,7 +55,19 @@ rft::Law rft_law(const v1::SandConfig& c) {
 SandModel build_sand_model(const RunConfig& effective, bool settle) {
   const v1::SandConfig& c = effective.sand();
   SandModel m;
-  m.mode = c.mode();
+  switch (c.mode()) {
+    case v1::FLOATING:
+      m.mode = SandMode::kFloating;
+      break;
+    case v1::FULL:
+      m.mode = SandMode::kFull;
+      break;
+    case v1::RFT:
+      m.mode = SandMode::kRft;
+      break;
+    default:
+      fail_field("sand.mode", v1::SandMode_Name(c.mode()), "FLOATING, FULL or RFT (a pit)");
+  }
   require_positive("sand.min_radius_m", c.min_radius_m());
   if (!(c.max_radius_m() >= c.min_radius_m()))
     fail("sand.max_radius_m", c.max_radius_m(), "at least sand.min_radius_m");
@@ -99,7 +119,7 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   m.gravity_mps2 = effective.body().gravity_mps2();
   m.pit_start_m = c.pit_start_m();
   m.rft = rft_law(c);
-  if (m.mode == v1::RFT) return m;  // no bed; like the floating window, no far end
+  if (m.mode == SandMode::kRft) return m;  // no bed; like the floating window, no far end
 
   dem::BedSpec spec;
   spec.length_m = c.window_length_m();
@@ -144,11 +164,11 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   if (!(sand_steps <= kMaxSandStepsPerBodyStep)) {
     fail("sand.normal_stiffness_N_per_m", c.normal_stiffness_n_per_m(),
          "a stiffness, sand.steps_per_contact and disk size whose sand step (here " +
-             dem::shortest_text(m.dt_s) + " s) leaves at most 10000 a body step of " +
-             "simulation.body_dt_s = " + dem::shortest_text(effective.simulation().body_dt_s()) +
+             shortest_number_text(m.dt_s) + " s) leaves at most 10000 a body step of " +
+             "simulation.body_dt_s = " + shortest_number_text(effective.simulation().body_dt_s()) +
              " s");
   }
-  if (m.mode == v1::FULL &&
+  if (m.mode == SandMode::kFull &&
       !(dem::most_disks(c.pit_length_m(), spec.depth_m, spec.min_radius_m) <= dem::kMaxBedDisks)) {
     fail("sand.pit_length_m", c.pit_length_m(),
          "a full pit (sand.mode FULL) of at most 1e6 disks of sand.min_radius_m: up to " +
@@ -180,4 +200,4 @@ SandModel build_sand_model(const RunConfig& effective, bool settle) {
   return m;
 }
 
-}  // namespace longjump::sim
+}  // namespace longjump
