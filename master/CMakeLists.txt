@@ -20,14 +20,15 @@ target_link_libraries(longjump_metrics PUBLIC longjump_common PRIVATE PkgConfig:
 longjump_target_warnings(longjump_metrics)
 
 # The master's protocol state and checkpoint files, without a socket: the scheduler, the handling
-# of one incoming message, the drop counters (and the evaluation latency, from the metrics), the
-# checkpoint codec. What tests/fuzz links.
+# of one incoming message, the drop counters and the rate-limited lines on peers (and the
+# evaluation latency, from the metrics), the checkpoint codec. What tests/fuzz links.
 add_library(longjump_master_core STATIC
   checkpoint_checksum.cpp
   checkpoint_content.cpp
   checkpoint_store.cpp
   drop_log.cpp
   message_handler.cpp
+  peer_log_budget.cpp
   scheduler.cpp)
 target_include_directories(longjump_master_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(longjump_master_core PUBLIC longjump_common longjump_metrics)
@@ -49,7 +50,6 @@ add_library(longjump_master STATIC
   endpoint_file.cpp
   output_lock.cpp
   outputs.cpp
-  refusal_log.cpp
   report/animation.cpp
   report/page.cpp
   report/page_assets.cpp

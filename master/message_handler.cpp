@@ -129,7 +129,7 @@ void MessageHandler::handle_hello(const PeerId& peer, const v1::Hello& hello, St
   }
   const bool known = scheduler_.is_registered(peer);
   scheduler_.worker_joined(peer, hello.worker_id(), hello.slots(), now);
-  if (!known) {
+  if (!known && worth_a_line(peer, "joined", now)) {
     spdlog::info("worker {} joined with {} slots ({} workers)", hello.worker_id(), hello.slots(),
                  scheduler_.worker_count());
   }
@@ -155,13 +155,14 @@ void MessageHandler::handle_envelope(const PeerId& peer, const v1::Envelope& env
         const std::string id = scheduler_.worker_id(peer);
         const Scheduler::Stopping said =
             scheduler_.worker_stopping(peer, envelope.heartbeat().still_running());
-        if (said.first) {
+        if (said.first && worth_a_line(peer, "stopping", now)) {
           spdlog::info(
               "worker {} is stopping: its {} tasks go to other workers; the results of those it "
               "still runs count",
               id, said.tasks);
         }
-        if (said.forgotten) spdlog::info("worker {} has stopped", id);
+        if (said.forgotten && worth_a_line(peer, "stopped", now))
+          spdlog::info("worker {} has stopped", id);
       }
       return;
     case v1::Envelope::kConfigRequest: {
@@ -209,12 +210,12 @@ void MessageHandler::handle_result(const PeerId& peer, const v1::Result& result,
     return;
   }
   if (const std::string why = unusable(result); !why.empty()) {
-    reject_result(peer, result, why);
+    reject_result(peer, result, why, now);
     return;
   }
   const Completion done = scheduler_.complete(peer, result.task_id(), result.attempt(), now);
   if (done == Completion::kNotGiven) {
-    reject_result(peer, result, "a task or attempt this worker was not given");
+    reject_result(peer, result, "a task or attempt this worker was not given", now);
     return;
   }
   if (done != Completion::kCompleted) return;
@@ -254,7 +255,7 @@ std::string MessageHandler::unusable(const v1::Result& result) const {
 // Dropped and counted; its task goes to another worker at once (Scheduler::reject), so the batch
 // gets the result a healthy worker computes, and the archive is the undisturbed run's.
 void MessageHandler::reject_result(const PeerId& peer, const v1::Result& result,
-                                   const std::string& why) {
+                                   const std::string& why, SteadyTime now) {
   const bool quarantined = scheduler_.reject(peer, result.task_id());
   if (worth_logging(scheduler_.counters().rejected_results)) {
     spdlog::warn(
@@ -263,15 +264,26 @@ void MessageHandler::reject_result(const PeerId& peer, const v1::Result& result,
         scheduler_.counters().rejected_results, scheduler_.worker_id(peer), result.task_id(),
         result.attempt(), why);
   }
-  if (quarantined) {
+  if (quarantined && worth_a_line(peer, "quarantined", now)) {
     spdlog::warn("worker {} quarantined after {} unusable results: it gets no more tasks",
                  scheduler_.worker_id(peer), service_.quarantine_after());
   }
 }
 
+bool MessageHandler::worth_a_line(const PeerId& peer, std::string_view event, SteadyTime now) {
+  return worker_events_.admit(std::string(event) + " " + peer, now);
+}
+
 void MessageHandler::housekeeping(SteadyTime now, std::vector<Outgoing>& out) {
+  if (const auto summary = worker_events_.take_summary(now)) {
+    spdlog::info(
+        "{} more events of workers (joined, stopping, stopped, dead, quarantined) on {} "
+        "connections within {} s, not logged one by one",
+        summary->events, summary->peers, summary->window.count());
+  }
   const std::uint64_t expired_before = scheduler_.counters().leases_expired;
   for (const auto& dead : scheduler_.expire(now)) {
+    if (!worth_a_line(dead, "dead", now)) continue;
     spdlog::warn("worker {} silent for {} heartbeats: declared dead, its tasks re-dispatched",
                  to_hex(dead).substr(0, 32), service_.heartbeat_liveness());
   }

@@ -28,6 +28,7 @@
 #include "master/batch_evaluator.hpp"
 #include "master/drop_log.hpp"
 #include "master/metrics/latency_tracker.hpp"
+#include "master/peer_log_budget.hpp"
 #include "master/scheduler.hpp"
 
 namespace longjump {
@@ -89,7 +90,10 @@ class MessageHandler {
   void reject(const PeerId& peer, const std::string& reason, v1::ProtocolVersion supported,
               std::vector<Outgoing>& out);
   std::string unusable(const v1::Result& result) const;
-  void reject_result(const PeerId& peer, const v1::Result& result, const std::string& why);
+  void reject_result(const PeerId& peer, const v1::Result& result, const std::string& why,
+                     SteadyTime now);
+  // Whether to log a worker's coming or going (`event`: "joined", "stopping", ...) in full.
+  bool worth_a_line(const PeerId& peer, std::string_view event, SteadyTime now);
 
   v1::ServiceConfig service_;
   Scheduler scheduler_;
@@ -102,6 +106,9 @@ class MessageHandler {
   std::map<std::pair<PeerId, std::string>, SteadyTime> config_replied_;
   MasterServiceStats stats_;
   DropLog drops_;
+  // The workers' comings and goings, each logged once a window up to 200 a minute: a peer saying
+  // Hello and stopping again and again, or reconnecting without end, costs a summary line.
+  PeerLogBudget worker_events_{std::chrono::seconds(60), 200};
   LatencyTracker latency_;
 
   // The batch in flight: task id -> batch index, and the genomes to (re)send.

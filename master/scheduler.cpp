@@ -52,7 +52,9 @@ Scheduler::Stopping Scheduler::worker_stopping(const PeerId& peer, std::uint32_t
       drop_copy(*t, task->second, peer);
     }
   }
-  if (still_running == 0) {
+  // A quarantined worker is not forgotten: on the same connection a Hello would register it
+  // again with no strikes, and it would get tasks. It stays, given nothing, until it goes silent.
+  if (still_running == 0 && worker.strikes < settings_.quarantine_after) {
     workers_.erase(w);
     said.forgotten = true;
   }

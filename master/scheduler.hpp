@@ -90,7 +90,8 @@ class Scheduler {
   /// A stopping worker (Heartbeat.stopping): it gets no more tasks, and its tasks go back to the
   /// front of the queue for others, while the results of the copies it still computes count
   /// (whichever copy answers first completes a task). Once it says none is `still_running` it is
-  /// forgotten, not counted as lost.
+  /// forgotten, not counted as lost; unless it is quarantined, which it stays, given nothing,
+  /// until it goes silent (a Hello on the same connection must not make it trusted again).
   struct Stopping {
     bool first = false;      // the first time it said so
     std::size_t tasks = 0;   // the tasks it held then, now queued for others

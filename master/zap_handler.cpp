@@ -13,7 +13,7 @@
 namespace longjump {
 namespace {
 
-using Clock = RefusalLog::Clock;
+using Clock = PeerLogBudget::Clock;
 
 constexpr const char* kZapEndpoint = "inproc://zeromq.zap.01";  // RFC 27
 constexpr auto kPollInterval = std::chrono::milliseconds(100);
@@ -117,9 +117,12 @@ void ZapHandler::answer(Clock::time_point now) {
   if (authorised_by) {
     reply(request_id, "200", "OK", *authorised_by);
     // The local workers' key is let in at every restart of one of them: not worth a line each.
-    spdlog::log(allow_list_.in_memory(key.data()) ? spdlog::level::debug : spdlog::level::info,
-                "CURVE: let in a worker at {} with key {} ({})", address, key.data(),
-                *authorised_by);
+    const bool local = allow_list_.in_memory(key.data());
+    if (local || admissions_.admit(address + " " + key.data(), now)) {
+      spdlog::log(local ? spdlog::level::debug : spdlog::level::info,
+                  "CURVE: let in a worker at {} with key {} ({})", address, key.data(),
+                  *authorised_by);
+    }
     return;
   }
   reply(request_id, "400", "public key not authorized", "");
@@ -186,7 +189,13 @@ void ZapHandler::log_summary(Clock::time_point now) {
   if (const auto summary = refusals_.take_summary(now)) {
     spdlog::warn(
         "refused {} more worker handshakes from {} peers within {} s, not logged one by one",
-        summary->refusals, summary->peers, summary->window.count());
+        summary->events, summary->peers, summary->window.count());
+  }
+  if (const auto summary = admissions_.take_summary(now)) {
+    spdlog::info(
+        "CURVE: let in {} more worker connections from {} addresses within {} s, not "
+        "logged one by one",
+        summary->events, summary->peers, summary->window.count());
   }
 }
 

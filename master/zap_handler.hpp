@@ -3,7 +3,7 @@
 // in?" from the allow-list (master/curve_allow_list), and it hears of the handshakes that fail
 // before that question is asked: a worker without CURVE, or with the wrong --curve-server-key.
 // Every refusal is logged at warn with the peer's address, and with its public key (Z85) when it
-// has one, rate-limited (master/refusal_log). A refused peer never completes a handshake, so no
+// has one, rate-limited (master/peer_log_budget). A refused peer never completes a handshake, so no
 // message of it reaches the master service: it gets no task.
 //
 // Fail closed: libzmq lets a CURVE client in unasked when no handler is bound at
@@ -27,7 +27,7 @@
 #include "common/socket_events.hpp"
 #include "master/curve_allow_list.hpp"
 #include "master/curve_server.hpp"
-#include "master/refusal_log.hpp"
+#include "master/peer_log_budget.hpp"
 
 namespace longjump {
 
@@ -43,17 +43,21 @@ class ZapHandler {
 
  private:
   void run();
-  void answer(RefusalLog::Clock::time_point now);
+  void answer(PeerLogBudget::Clock::time_point now);
   void reply(const std::string& request_id, const char* status, const std::string& text,
              const std::string& user_id);
   void on_event(const SocketEvent& event);
-  void refused(const std::string& peer, const std::string& line, RefusalLog::Clock::time_point now);
-  void log_summary(RefusalLog::Clock::time_point now);
+  void refused(const std::string& peer, const std::string& line,
+               PeerLogBudget::Clock::time_point now);
+  void log_summary(PeerLogBudget::Clock::time_point now);
 
   zmq::socket_t zap_;
   std::unique_ptr<SocketEventMonitor> monitor_;
   CurveAllowList allow_list_;
-  RefusalLog refusals_;
+  PeerLogBudget refusals_;
+  // "let in" lines: one for each connection (its address and key), up to 200 a minute; an
+  // authorised peer reconnecting without end must not flood the log either.
+  PeerLogBudget admissions_{std::chrono::seconds(60), 200};
   std::map<std::uint32_t, std::string> peer_of_fd_;  // accepted connections: fd -> address
   std::optional<std::uint32_t> failed_handshake_;    // its protocol error, until its disconnect
   std::atomic<bool> stop_{false};

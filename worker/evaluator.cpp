@@ -7,6 +7,7 @@
 
 #include "common/genome.hpp"
 #include "common/problem_info.hpp"
+#include "common/utf8_text.hpp"
 #include "common/wire_limits.hpp"
 #include "worker/benchmark_problems.hpp"
 #include "worker/model_config.hpp"
@@ -136,7 +137,7 @@ v1::Result to_result(const EvaluationOutcome& outcome, std::uint64_t task_id, st
   result.set_attempt(attempt);
   result.set_status(outcome.unavailable ? v1::UNAVAILABLE : outcome.ok ? v1::OK : v1::FAILED);
   for (const double v : outcome.objectives) result.add_objectives(v);
-  result.set_error(outcome.error.substr(0, kMaxErrorTextBytes));  // the wire's size limit
+  result.set_error(utf8_prefix(outcome.error, kMaxErrorTextBytes));  // the wire's size limit
   *result.mutable_counters() = outcome.counters;
   result.mutable_counters()->set_wall_s(wall_s);
   return result;

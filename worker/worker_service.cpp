@@ -18,6 +18,7 @@
 #include "common/config.hpp"
 #include "common/envelope.hpp"
 #include "common/socket_events.hpp"
+#include "common/utf8_text.hpp"
 #include "common/wire_limits.hpp"
 #include "worker/evaluation_pool.hpp"
 
@@ -432,7 +433,7 @@ class WorkerSession {
     result->set_task_id(task.task_id());
     result->set_attempt(task.attempt());
     result->set_status(v1::UNAVAILABLE);
-    result->set_error(why.substr(0, kMaxErrorTextBytes));  // the wire's size limit
+    result->set_error(utf8_prefix(why, kMaxErrorTextBytes));  // the wire's size limit
     held_results_.push_back(encode_envelope(std::move(envelope)));
   }
 

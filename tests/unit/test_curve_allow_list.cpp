@@ -1,5 +1,5 @@
 // The master's allow-list of worker keys (master/curve_allow_list) and the rate limit of its
-// refusal log (master/refusal_log): a key added or removed while the master runs counts at the
+// refusal log (master/peer_log_budget): a key added or removed while the master runs counts at the
 // next handshake, nothing but public *.key files lets anyone in, and a flood of strangers costs
 // a bounded number of log lines.
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 
 #include "common/curve_keys.hpp"
 #include "master/curve_allow_list.hpp"
-#include "master/refusal_log.hpp"
+#include "master/peer_log_budget.hpp"
 #include "tests/unit/temp_dir.hpp"
 
 namespace longjump {
@@ -112,8 +112,8 @@ TEST_F(AllowList, ADirectoryThatCannotBeReadLetsNobodyIn) {
   EXPECT_NE(warnings[0].find("cannot be read"), std::string::npos) << warnings[0];
 }
 
-TEST(RefusalLog, TheFirstRefusalOfEachPeerIsLoggedUpToTheCap) {
-  RefusalLog log(60s, 3);
+TEST(PeerLogBudget, TheFirstRefusalOfEachPeerIsLoggedUpToTheCap) {
+  PeerLogBudget log(60s, 3);
   const auto t = Clock::now();
   EXPECT_TRUE(log.admit("a", t));
   EXPECT_FALSE(log.admit("a", t + 1s)) << "the same peer twice in a window";
@@ -123,7 +123,7 @@ TEST(RefusalLog, TheFirstRefusalOfEachPeerIsLoggedUpToTheCap) {
   EXPECT_EQ(log.take_summary(t + 59s), std::nullopt) << "the window is not over";
   const auto summary = log.take_summary(t + 60s);
   ASSERT_TRUE(summary.has_value());
-  EXPECT_EQ(summary->refusals, 2u);
+  EXPECT_EQ(summary->events, 2u);
   EXPECT_EQ(summary->peers, 2u);
   EXPECT_EQ(summary->window, 60s);
   // A new window: the peer is logged again, once.
@@ -131,8 +131,8 @@ TEST(RefusalLog, TheFirstRefusalOfEachPeerIsLoggedUpToTheCap) {
   EXPECT_FALSE(log.admit("a", t + 62s));
 }
 
-TEST(RefusalLog, AFloodOfStrangersCostsAFewLinesAndOneSummaryAMinute) {
-  RefusalLog log;
+TEST(PeerLogBudget, AFloodOfStrangersCostsAFewLinesAndOneSummaryAMinute) {
+  PeerLogBudget log;
   const auto t = Clock::now();
   std::size_t logged = 0, summaries = 0;
   std::uint64_t summarised = 0;
@@ -141,8 +141,8 @@ TEST(RefusalLog, AFloodOfStrangersCostsAFewLinesAndOneSummaryAMinute) {
     if (log.admit("stranger " + std::to_string(i), now)) ++logged;
     if (const auto summary = log.take_summary(now)) {
       ++summaries;
-      summarised += summary->refusals;
-      EXPECT_LE(summary->peers, RefusalLog::kMaxPeers);
+      summarised += summary->events;
+      EXPECT_LE(summary->peers, PeerLogBudget::kMaxPeers);
     }
   }
   EXPECT_LE(logged, 5u * 6u);  // five a window, 5 or 6 windows
@@ -151,8 +151,8 @@ TEST(RefusalLog, AFloodOfStrangersCostsAFewLinesAndOneSummaryAMinute) {
   EXPECT_GT(summarised, 70000u);
 }
 
-TEST(RefusalLog, NoSummaryWhenEveryRefusalWasLogged) {
-  RefusalLog log;
+TEST(PeerLogBudget, NoSummaryWhenEveryRefusalWasLogged) {
+  PeerLogBudget log;
   const auto t = Clock::now();
   EXPECT_TRUE(log.admit("a", t));
   EXPECT_EQ(log.take_summary(t + 120s), std::nullopt);

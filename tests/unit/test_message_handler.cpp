@@ -306,6 +306,30 @@ TEST_F(Handler, InvalidUtf8IsCountedWithoutALogLinePerMessage) {
   EXPECT_EQ(lines.text().find("UTF-8"), std::string::npos) << lines.text();
 }
 
+// A peer that says Hello and that it has stopped, again and again on one connection, was three
+// info lines a round (joined, stopping, stopped): a flood of the log at the rate of its messages.
+// Each of a connection's events is logged once a minute now, the rest counted in one summary.
+TEST_F(Handler, APeerJoiningAndStoppingWithoutEndCostsAFewLinesAndASummary) {
+  LogLines lines;
+  v1::Envelope stop;
+  stop.mutable_heartbeat()->set_stopping(true);
+  stop.mutable_heartbeat()->set_still_running(0);
+  std::vector<Outgoing> out;
+  for (int i = 0; i < 1000; ++i) {
+    const SteadyTime at = t0 + std::chrono::milliseconds(10 * i);
+    handler_.handle("p", 1, frame(hello(1)), at, out);
+    handler_.handle("p", 1, frame(stop), at, out);
+  }
+  EXPECT_EQ(handler_.scheduler().counters().workers_joined, 1000u);
+  EXPECT_EQ(lines.count(), 3u) << lines.text();
+  handler_.housekeeping(t0 + 61s, out);
+  EXPECT_EQ(lines.count(), 4u) << lines.text();
+  EXPECT_NE(lines.text().find("2997 more events of workers"), std::string::npos) << lines.text();
+  // Another worker's coming is still logged in full.
+  handler_.handle("q", 1, frame(hello(1)), t0 + 62s, out);
+  EXPECT_EQ(lines.count(), 5u) << lines.text();
+}
+
 TEST(DropLog, AFloodIsLoggedAsItsFirstFewAndASummaryPerInterval) {
   LogLines lines;
   DropLog log;

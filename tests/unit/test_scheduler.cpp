@@ -211,6 +211,29 @@ TEST(Scheduler, AWorkerThatKeepsSendingUnusableResultsIsQuarantined) {
   EXPECT_EQ(s.total_slots(), 1u);  // the quarantined worker's slot does not count
 }
 
+// A quarantined worker that says it is stopping, with nothing running, and then Hello again on
+// the same connection is the same untrusted worker: it gets no task (before, the Hello
+// registered it afresh, with no strikes).
+TEST(Scheduler, AQuarantinedWorkerCannotComeBackByStoppingAndSayingHelloAgain) {
+  SchedulerSettings q = settings();
+  q.quarantine_after = 1;
+  Scheduler s(q);
+  s.worker_joined("a", "wa", 1, t0);
+  s.add_task(1);
+  ASSERT_EQ(s.dispatch(t0).size(), 1u);
+  ASSERT_TRUE(s.reject("a", 1));
+  EXPECT_FALSE(s.worker_stopping("a", 0).forgotten);
+  s.worker_joined("a", "wa", 1, t0 + seconds(1));
+  EXPECT_TRUE(s.quarantined("a"));
+  EXPECT_TRUE(s.dispatch(t0 + seconds(1)).empty());
+  EXPECT_EQ(s.counters().workers_joined, 1u);
+  // A healthy worker that stops is forgotten, and may join again.
+  s.worker_joined("b", "wb", 1, t0 + seconds(1));
+  EXPECT_TRUE(s.worker_stopping("b", 0).forgotten);
+  s.worker_joined("b", "wb", 1, t0 + seconds(2));
+  ASSERT_EQ(s.dispatch(t0 + seconds(2)).size(), 1u);
+}
+
 TEST(Scheduler, HeartbeatsDueOncePerInterval) {
   Scheduler s(settings());
   s.worker_joined("a", "wa", 1, t0);
