@@ -17,6 +17,7 @@ add_library(longjump_common STATIC
   genome.cpp
   json_log_line.cpp
   logging.cpp
+  open_file_limit.cpp
   status_line.cpp
   problem_info.cpp
   protobuf_log.cpp

@@ -25,6 +25,7 @@
 #include "common/config.hpp"
 #include "common/config_files.hpp"
 #include "common/logging.hpp"
+#include "common/open_file_limit.hpp"
 #include "common/stop_signal.hpp"
 #include "master/checkpoint_store.hpp"
 #include "master/curve_server.hpp"
@@ -253,6 +254,8 @@ int main(int argc, char** argv) {
     options.report_every = report_every;
     options.endpoint_file = endpoint_file;
     options.metrics_address = metrics_address;
+    // Held connections must not leave the run without descriptors for its checkpoints.
+    spdlog::debug("open files: at most {}", longjump::raise_open_file_limit());
     return longjump::run_optimisation(effective, options);
   } catch (const longjump::ConfigError& e) {
     longjump::print_error(log_format, "master", "longjump-master", e.what());

@@ -10,6 +10,7 @@ commonLabels:
 resources:
   - master.yaml
   - workers.yaml
+  - networkpolicy.yaml
 images:
   - name: longjump
     newTag: latest

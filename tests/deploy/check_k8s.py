@@ -2,7 +2,8 @@
 docker/Dockerfile (argv[1]): a single Recreate master on a PVC behind a Service, workers that
 connect to that Service, requests and probes on every container, the image's numeric user, the
 master's metrics port on its container and Service and in its pod's prometheus.io annotations,
-JSON logs from both; and CURVE: each key flag names a file of a Secret the pod mounts whole, which
+JSON logs from both; a NetworkPolicy that lets only the workers reach the master's ZeroMQ port and
+only Prometheus its metrics port; and CURVE: each key flag names a file of a Secret the pod mounts whole, which
 the Secrets made by deploy/k8s/curve-secrets.sh (argv[2], from the keys in argv[3]) hold, with the
 right key in it."""
 import base64
@@ -38,6 +39,7 @@ def flag(args, name):
 master = get("Deployment", "longjump-master")
 worker = get("Deployment", "longjump-worker")
 service = get("Service", "longjump-master")
+policy = get("NetworkPolicy", "longjump-master")
 get("PersistentVolumeClaim", "longjump-results")
 if errors:
     sys.exit("\n".join("kustomize output: expected " + e for e in errors))
@@ -102,6 +104,41 @@ named_ports = {p["name"]: p["containerPort"] for p in mc.get("ports", [])}
 metrics_flag = flag(mc["args"], "--metrics") or ""
 check(str(named_ports.get(live.get("port"), live.get("port"))) == metrics_flag.rsplit(":", 1)[-1],
       f"master: liveness probes the --metrics port ({metrics_flag})")
+
+# The NetworkPolicy: it selects the master's pods, not the workers', and lets in nothing but the
+# workers on the ZeroMQ port and Prometheus on the metrics port (named ports of the container).
+def selects(selector, labels):
+    if set(selector) - {"matchLabels", "matchExpressions"}:
+        return False
+    ok = selector.get("matchLabels", {}).items() <= labels.items()
+    for e in selector.get("matchExpressions", []):
+        ok = ok and e["operator"] == "In" and labels.get(e["key"]) in e["values"]
+    return ok
+
+
+pspec = policy.get("spec", {})
+master_labels = master_pod["metadata"]["labels"]
+worker_labels = worker_pod["metadata"]["labels"]
+check(selects(pspec.get("podSelector", {}), master_labels), "NetworkPolicy: selects the master")
+check(not selects(pspec.get("podSelector", {}), worker_labels), "NetworkPolicy: not the workers")
+check(pspec.get("policyTypes") == ["Ingress"], "NetworkPolicy: policyTypes [Ingress]")
+rules = {}
+for rule in pspec.get("ingress", []):
+    ports = [p.get("port") for p in rule.get("ports", [])]
+    check(len(ports) == 1 and ports[0] in container_ports, "NetworkPolicy: one named port a rule")
+    check(rule.get("from"), "NetworkPolicy: every rule names its sources")
+    rules[ports[0] if ports else None] = rule.get("from", [])
+check(set(rules) == {"zmq", "metrics"}, f"NetworkPolicy: rules for zmq and metrics only ({set(rules)})")
+zmq_from = rules.get("zmq", [])
+check(len(zmq_from) == 1 and set(zmq_from[0]) == {"podSelector"} and
+      selects(zmq_from[0]["podSelector"], worker_labels) and
+      not selects(zmq_from[0]["podSelector"], master_labels),
+      "NetworkPolicy: zmq from the workers' pods alone, in the run's namespace")
+prometheus = {"app.kubernetes.io/name": "prometheus"}
+metrics_from = rules.get("metrics", [])
+check(len(metrics_from) == 1 and selects(metrics_from[0].get("podSelector", {}), prometheus) and
+      not selects(metrics_from[0].get("podSelector", {}), worker_labels),
+      "NetworkPolicy: metrics from Prometheus's pods alone (app.kubernetes.io/name: prometheus)")
 
 
 def secret_file(pod, container, path):

@@ -10,9 +10,12 @@
 // A million messages (label integration, in CI: about 15 s). The memory figures are printed as
 // `rss:` lines, the time the flood took as a `flood:` line (bench/RESULTS.md).
 #include <httplib.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "common/envelope.hpp"
@@ -206,6 +209,39 @@ void GarbageFlood::flood_and_check(std::uint64_t messages, std::uint64_t oversiz
 
 TEST_F(GarbageFlood, MasterMemoryStaysFlatUnderAMillionGarbageMessagesAndTheRunEndsAsUndisturbed) {
   flood_and_check(1000000, 50);
+}
+
+// Every held connection costs the master a file descriptor, and it cannot close one peer's: with
+// a soft limit of 256 (1024 is common), a few hundred connections made its next checkpoint write
+// fail (EMFILE) and stopped the run. It raises its soft limit to the hard one at start
+// (common/open_file_limit.hpp); its children inherit the test's low limit until then.
+TEST_F(GarbageFlood, TheMasterRaisesItsOpenFileLimitToTheHardOne) {
+  rlimit limit{};
+  ASSERT_EQ(getrlimit(RLIMIT_NOFILE, &limit), 0);
+  if (limit.rlim_max != RLIM_INFINITY && limit.rlim_max <= 256) GTEST_SKIP() << "hard limit 256";
+  const rlimit saved = limit;
+  limit.rlim_cur = 256;
+  ASSERT_EQ(setrlimit(RLIMIT_NOFILE, &limit), 0);
+  RunSpec spec;
+  spec.local_workers = 1;
+  spec.generations = 200;
+  spec.delay_ms = 20;
+  auto master = start_master("master", spec.args(dir() / "run"));
+  ASSERT_EQ(setrlimit(RLIMIT_NOFILE, &saved), 0);
+  ASSERT_TRUE(wait_for_generation(*master, 1)) << master->describe();
+  std::ifstream limits("/proc/" + std::to_string(master->pid()) + "/limits");
+  std::string line, soft;
+  while (std::getline(limits, line)) {
+    if (line.rfind("Max open files", 0) == 0) {
+      std::istringstream fields(line.substr(std::string("Max open files").size()));
+      fields >> soft;
+    }
+  }
+  master->signal(SIGINT);
+  master->wait(30s);
+  ASSERT_FALSE(soft.empty());
+  EXPECT_NE(soft, "256");
+  EXPECT_TRUE(soft == "unlimited" || std::stoull(soft) > 256u) << soft;
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 longjump_test(test_genome LABEL unit SOURCES test_genome.cpp LIBS longjump_common)
 longjump_test(test_config LABEL unit SOURCES test_config.cpp LIBS longjump_common)
 longjump_test(test_utf8_text LABEL unit SOURCES test_utf8_text.cpp LIBS longjump_common)
+longjump_test(test_open_file_limit LABEL unit SOURCES test_open_file_limit.cpp LIBS longjump_common)
 longjump_test(test_spea2 LABEL unit SOURCES test_spea2.cpp test_variation.cpp test_hypervolume.cpp
   LIBS longjump_spea2)
 longjump_test(test_scheduler LABEL unit SOURCES test_scheduler.cpp LIBS longjump_master)
