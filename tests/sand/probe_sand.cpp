@@ -3,7 +3,8 @@
 // tests/landing/shifted_pits.hpp, on paper-case1's sand with any config overrides. Not a test:
 // it prints what it measures and checks nothing.
 //
-//   probe_sand sled    ['sand { normal_stiffness_N_per_m: 6.4e5 }'] [positions, default 4]
+//   probe_sand sled    ['sand { normal_stiffness_N_per_m: 6.4e5 }'] [positions, default 4] [VX VY]
+//                      (the launch velocity, m/s; default 5 -4)
 //   probe_sand landing ['sand { bed_seed: 2 }']                     [pits, default 8]
 #include <cstdio>
 #include <cstdlib>
@@ -23,11 +24,11 @@ int usage() {
   return 2;
 }
 
-int sled(const std::string& overrides, int positions) {
+int sled(const std::string& overrides, int positions, double vx_mps, double vy_mps) {
   const sim::SandModel model = sim::lab::sand_model(overrides);
   for (int k = 0; k < positions; ++k) {
     // The positions of GranularLawsLong.DISABLED_TrunkSledSinksAndStops.
-    const sim::lab::Sled s = sim::lab::trunk_sled(model, 5.0, -4.0, 0.4 + 0.07 * k);
+    const sim::lab::Sled s = sim::lab::trunk_sled(model, vx_mps, vy_mps, 0.4 + 0.07 * k);
     std::printf(
         "sled %d: deepest %.4f m, at rest %.4f m after %.3f m (stopped %d), rebound %.3f m/s\n", k,
         s.max_sink_m, s.final_sink_m, s.distance_m, s.stopped, s.rebound_mps);
@@ -61,7 +62,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (what == "sled") return sled(overrides, count);
+    const double vx = argc > 4 ? std::atof(argv[4]) : 5.0;
+    const double vy = argc > 5 ? std::atof(argv[5]) : -4.0;
+    if (what == "sled") return sled(overrides, count, vx, vy);
     if (what == "landing") return landing(overrides, count);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "probe_sand: %s\n", e.what());
