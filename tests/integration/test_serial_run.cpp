@@ -62,6 +62,46 @@ TEST_F(SerialRun, TheLongJumpsFlightInProcessHasTheArchiveOfTwoWorkers) {
   expect_same_results(distributed, serial);
 }
 
+// The objectives' senses through the whole driver (SPEA2 minimises; the long jump's distance is
+// maximised, its effort minimised): the archive's front, its rows of fitness below 1, must be
+// mutually nondominated as the objectives are meant (Zitzler, Laumanns & Thiele 2001: the
+// archive holds the nondominated set). Had the driver minimised the distance, its front would be
+// a curve along which a longer jump costs less effort, each point dominated by the next.
+TEST_F(SerialRun, TheLongJumpsFrontIsNondominatedWithTheDistanceMaximised) {
+  RunConfig layered = load_preset("quick");
+  layered.mutable_sand()->set_mode(v1::NONE);
+  layered.set_population(12);
+  layered.set_generations(8);
+  layered.set_seed(3);
+  RunOptions options;
+  options.out_dir = dir() / "run";
+  options.in_process = true;
+  options.report_every = 0;
+  ASSERT_EQ(run_optimisation(make_effective(layered), options), 0);
+  std::istringstream csv(read_file(options.out_dir / "archive.csv"));
+  std::string line;
+  std::getline(csv, line);
+  ASSERT_EQ(line, "rank,distance_m,effort,fitness,genome");
+  std::vector<std::pair<double, double>> front;  // (distance, effort)
+  while (std::getline(csv, line)) {
+    std::istringstream row(line);
+    std::string rank, distance, effort, fitness;
+    std::getline(row, rank, ',');
+    std::getline(row, distance, ',');
+    std::getline(row, effort, ',');
+    std::getline(row, fitness, ',');
+    if (std::stod(fitness) < 1) front.emplace_back(std::stod(distance), std::stod(effort));
+  }
+  ASSERT_GE(front.size(), 2u) << "a front of one point shows nothing";
+  for (const auto& [d1, e1] : front) {
+    for (const auto& [d2, e2] : front) {
+      const bool dominates = d1 >= d2 && e1 <= e2 && (d1 > d2 || e1 < e2);
+      EXPECT_FALSE(dominates) << "(" << d1 << " m, " << e1 << ") dominates (" << d2 << " m, " << e2
+                              << ")";
+    }
+  }
+}
+
 // Off a terminal a slow generation is not silent: once stdout has been quiet for
 // quiet_progress_interval_s, a line says how far the generation under way has got. zdt1 with
 // 40 ms evaluations, 6 a generation, and the interval 0.05 s: lines "generation g/2  k/6
