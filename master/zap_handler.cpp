@@ -118,7 +118,9 @@ void ZapHandler::answer(Clock::time_point now) {
     reply(request_id, "200", "OK", *authorised_by);
     // The local workers' key is let in at every restart of one of them: not worth a line each.
     const bool local = allow_list_.in_memory(key.data());
-    if (local || admissions_.admit(address + " " + key.data(), now)) {
+    // One line a handshake (ZAP names the peer's address, not its port, and libzmq numbers
+    // every request "1": nothing names the connection), up to the budget's 200 a minute.
+    if (local || admissions_.admit(std::to_string(++admitted_), now)) {
       spdlog::log(local ? spdlog::level::debug : spdlog::level::info,
                   "CURVE: let in a worker at {} with key {} ({})", address, key.data(),
                   *authorised_by);

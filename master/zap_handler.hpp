@@ -55,9 +55,10 @@ class ZapHandler {
   std::unique_ptr<SocketEventMonitor> monitor_;
   CurveAllowList allow_list_;
   PeerLogBudget refusals_;
-  // "let in" lines: one for each connection (its address and key), up to 200 a minute; an
-  // authorised peer reconnecting without end must not flood the log either.
+  // "let in" lines: one for each handshake, up to 200 a minute; an authorised peer reconnecting
+  // without end must not flood the log either.
   PeerLogBudget admissions_{std::chrono::seconds(60), 200};
+  std::uint64_t admitted_ = 0;  // handshakes let in by a key of the directory
   std::map<std::uint32_t, std::string> peer_of_fd_;  // accepted connections: fd -> address
   std::optional<std::uint32_t> failed_handshake_;    // its protocol error, until its disconnect
   std::atomic<bool> stop_{false};
