@@ -194,10 +194,8 @@ void ZapHandler::log_summary(Clock::time_point now) {
         summary->events, summary->peers, summary->window.count());
   }
   if (const auto summary = admissions_.take_summary(now)) {
-    spdlog::info(
-        "CURVE: let in {} more worker connections from {} addresses within {} s, not "
-        "logged one by one",
-        summary->events, summary->peers, summary->window.count());
+    spdlog::info("CURVE: let in {} more worker handshakes within {} s, not logged one by one",
+                 summary->events, summary->window.count());
   }
 }
 
