@@ -149,9 +149,14 @@ TEST_F(Faults, AStoppedWorkerFinishesItsEvaluationWhoseResultCounts) {
   std::string endpoint;
   auto master = start_bound_master(spec, out, endpoint);
   ASSERT_FALSE(HasFailure());
+  // The worker to stop joins first and is given both of the first generation's tasks (one slot,
+  // two tasks a slot): it runs one and holds the other. Started together, the other worker could
+  // join first and take both, and the stopped one then had nothing running (a failure seen in CI).
   auto stopped = start_remote_worker("stopped", endpoint);
+  ASSERT_TRUE(wait_until(
+      [&] { return count_occurrences(master->stderr_text(), "joined with 1 slots") >= 1; }, 20s))
+      << master->describe();
   auto other = start_remote_worker("other", endpoint);
-  // It has joined and been given the first generation's tasks (both, or one each).
   ASSERT_TRUE(wait_until(
       [&] { return count_occurrences(master->stderr_text(), "joined with 1 slots") >= 2; }, 20s))
       << master->describe();
