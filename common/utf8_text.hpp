@@ -7,6 +7,7 @@
 // Header-only, pure.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <string_view>

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/number_text.hpp"
 #include "worker/model_config.hpp"
 
 namespace longjump {
@@ -18,17 +19,9 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-[[noreturn]] void fail(const std::string& field, const std::string& value,
-                       const std::string& allowed) {
-  fail_field(field, value, allowed);
-}
-
-std::string text(double v) {
-  return shortest_number_text(v);
-}
-
 Vec2 point_of(const std::string& field, const google::protobuf::RepeatedField<double>& p) {
-  if (p.size() != 2) fail(field, std::to_string(p.size()) + " values", "2 values [along, across]");
+  if (p.size() != 2)
+    fail_field(field, std::to_string(p.size()) + " values", "2 values [along, across]");
   require_finite(field + "[0]", p[0]);
   require_finite(field + "[1]", p[1]);
   return {p[0], p[1]};
@@ -41,12 +34,12 @@ BodyModel build_body_model(const RunConfig& effective) {
   const v1::SimulationConfig& sim = effective.simulation();
   BodyModel m;
   if (body.segments_size() < 1)
-    fail("body.segments", "empty", "at least one segment (the root first)");
+    fail_field("body.segments", "empty", "at least one segment (the root first)");
   for (int i = 0; i < body.segments_size(); ++i) {
     const auto& s = body.segments(i);
     const std::string f = "body.segments[" + std::to_string(i) + "] (" + s.name() + ")";
-    if (s.name().empty()) fail(f + ".name", "\"\"", "a unique non-empty name");
-    if (m.segment_index(s.name()) >= 0) fail(f + ".name", s.name(), "a name not used before");
+    if (s.name().empty()) fail_field(f + ".name", "\"\"", "a unique non-empty name");
+    if (m.segment_index(s.name()) >= 0) fail_field(f + ".name", s.name(), "a name not used before");
     require_positive(f + ".mass_kg", s.mass_kg());
     require_positive(f + ".inertia_kg_m2", s.inertia_kg_m2());
     require_positive(f + ".length_m", s.length_m());
@@ -59,8 +52,8 @@ BodyModel build_body_model(const RunConfig& effective) {
                           s.capsule_radius_m(), s.contact_width_m()});
   }
   if (body.joints_size() != body.segments_size() - 1) {
-    fail("body.joints", std::to_string(body.joints_size()) + " joints",
-         std::to_string(body.segments_size() - 1) + " (one per non-root segment: a tree)");
+    fail_field("body.joints", std::to_string(body.joints_size()) + " joints",
+               std::to_string(body.segments_size() - 1) + " (one per non-root segment: a tree)");
   }
   std::vector<bool> placed(m.segments.size(), false);
   placed[0] = true;
@@ -70,21 +63,22 @@ BodyModel build_body_model(const RunConfig& effective) {
     Joint joint;
     joint.name = c.name();
     if (c.name().empty() || m.joint_index(c.name()) >= 0)
-      fail(f + ".name", c.name(), "a unique non-empty name");
+      fail_field(f + ".name", c.name(), "a unique non-empty name");
     joint.parent = m.segment_index(c.parent());
     joint.child = m.segment_index(c.child());
     if (joint.parent < 0 || !placed[joint.parent]) {
-      fail(f + ".parent", c.parent(), "the root or a segment attached by an earlier joint");
+      fail_field(f + ".parent", c.parent(), "the root or a segment attached by an earlier joint");
     }
     if (joint.child < 0 || placed[joint.child]) {
-      fail(f + ".child", c.child(), "a segment not attached yet");
+      fail_field(f + ".child", c.child(), "a segment not attached yet");
     }
     placed[joint.child] = true;
     joint.parent_point_m = point_of(f + ".parent_point_m", c.parent_point_m());
     joint.child_point_m = point_of(f + ".child_point_m", c.child_point_m());
     require_finite(f + ".min_deg", c.min_deg());
     require_finite(f + ".max_deg", c.max_deg());
-    if (!(c.min_deg() < c.max_deg())) fail(f + ".max_deg", text(c.max_deg()), "more than min_deg");
+    if (!(c.min_deg() < c.max_deg()))
+      fail_field(f + ".max_deg", shortest_number_text(c.max_deg()), "more than min_deg");
     require_non_negative(f + ".limit_stiffness_Nm_per_rad", c.limit_stiffness_nm_per_rad());
     require_non_negative(f + ".damping_Nms_per_rad", c.damping_nms_per_rad());
     require_finite(f + ".takeoff_deg", c.takeoff_deg());
@@ -97,8 +91,9 @@ BodyModel build_body_model(const RunConfig& effective) {
       const auto& e = c.exponential_limits();
       const std::string g = f + ".exponential_limits";
       if (c.limit_stiffness_nm_per_rad() != 0) {
-        fail(f + ".limit_stiffness_Nm_per_rad", text(c.limit_stiffness_nm_per_rad()),
-             "0 when exponential_limits replaces the linear spring");
+        fail_field(f + ".limit_stiffness_Nm_per_rad",
+                   shortest_number_text(c.limit_stiffness_nm_per_rad()),
+                   "0 when exponential_limits replaces the linear spring");
       }
       require_non_negative(g + ".upper_moment_Nm", e.upper_moment_nm());
       require_positive(g + ".upper_rate_per_rad", e.upper_rate_per_rad());
@@ -107,7 +102,8 @@ BodyModel build_body_model(const RunConfig& effective) {
       require_positive(g + ".lower_rate_per_rad", e.lower_rate_per_rad());
       require_finite(g + ".lower_angle_deg", e.lower_angle_deg());
       if (!(e.lower_angle_deg() < e.upper_angle_deg())) {
-        fail(g + ".upper_angle_deg", text(e.upper_angle_deg()), "more than lower_angle_deg");
+        fail_field(g + ".upper_angle_deg", shortest_number_text(e.upper_angle_deg()),
+                   "more than lower_angle_deg");
       }
       joint.has_exponential_limits = true;
       joint.exponential_limits = {
@@ -118,7 +114,7 @@ BodyModel build_body_model(const RunConfig& effective) {
     if (!c.axial_segment().empty()) {
       joint.axial_segment = m.segment_index(c.axial_segment());
       if (joint.axial_segment != joint.parent && joint.axial_segment != joint.child) {
-        fail(f + ".axial_segment", c.axial_segment(), c.parent() + " or " + c.child());
+        fail_field(f + ".axial_segment", c.axial_segment(), c.parent() + " or " + c.child());
       }
     }
     m.joints.push_back(joint);
@@ -161,8 +157,8 @@ BodyModel build_body_model(const RunConfig& effective) {
     require_positive(f + ".optimal_fibre_length_m", c.optimal_fibre_length_m());
     require_non_negative(f + ".tendon_slack_length_m", c.tendon_slack_length_m());
     if (c.moment_arm_m_size() != body.joints_size()) {
-      fail(f + ".moment_arm_m", std::to_string(c.moment_arm_m_size()) + " values",
-           std::to_string(body.joints_size()) + " values, one per joint");
+      fail_field(f + ".moment_arm_m", std::to_string(c.moment_arm_m_size()) + " values",
+                 std::to_string(body.joints_size()) + " values, one per joint");
     }
     Muscle muscle;
     muscle.name = c.name();
@@ -182,15 +178,15 @@ BodyModel build_body_model(const RunConfig& effective) {
   require_finite("body.takeoff_root_angle_deg", body.takeoff_root_angle_deg());
   m.takeoff_root_angle_rad = body.takeoff_root_angle_deg() * kDegToRad;
   if (body.takeoff_velocity_mps_size() != 2) {
-    fail("body.takeoff_velocity_mps", std::to_string(body.takeoff_velocity_mps_size()) + " values",
-         "2 values [x, y]");
+    fail_field("body.takeoff_velocity_mps",
+               std::to_string(body.takeoff_velocity_mps_size()) + " values", "2 values [x, y]");
   }
   m.takeoff_velocity_mps = {body.takeoff_velocity_mps(0), body.takeoff_velocity_mps(1)};
   require_finite("body.takeoff_velocity_mps[0]", m.takeoff_velocity_mps.x);
   require_finite("body.takeoff_velocity_mps[1]", m.takeoff_velocity_mps.y);
   m.anchor_segment = m.segment_index(body.takeoff_anchor_segment());
   if (m.anchor_segment < 0)
-    fail("body.takeoff_anchor_segment", body.takeoff_anchor_segment(), "a segment name");
+    fail_field("body.takeoff_anchor_segment", body.takeoff_anchor_segment(), "a segment name");
   m.anchor_point_m = point_of("body.takeoff_anchor_point_m", body.takeoff_anchor_point_m());
 
   m.duration_s = sim.duration_s();
@@ -198,7 +194,7 @@ BodyModel build_body_model(const RunConfig& effective) {
   m.body_dt_s = sim.body_dt_s();
   // From below too: a landing takes duration_s / body_dt_s body steps (2e4 by default).
   if (!(m.body_dt_s >= 1e-6 && m.body_dt_s <= 0.01))
-    fail("simulation.body_dt_s", text(m.body_dt_s), "from 1e-6 to 0.01");
+    fail_field("simulation.body_dt_s", shortest_number_text(m.body_dt_s), "from 1e-6 to 0.01");
   m.baumgarte_alpha_per_s = sim.baumgarte_alpha_per_s();
   m.baumgarte_beta_per_s = sim.baumgarte_beta_per_s();
   require_non_negative("simulation.baumgarte_alpha_per_s", m.baumgarte_alpha_per_s);
@@ -213,15 +209,17 @@ BodyModel build_body_model(const RunConfig& effective) {
   require_positive("simulation.trace_interval_s", m.trace_interval_s);
   m.control_duration_s = sim.control_duration_s();
   if (!(m.control_duration_s > 0 && m.control_duration_s <= m.duration_s)) {
-    fail("simulation.control_duration_s", text(m.control_duration_s),
-         "more than 0 and at most simulation.duration_s = " + text(m.duration_s));
+    fail_field(
+        "simulation.control_duration_s", shortest_number_text(m.control_duration_s),
+        "more than 0 and at most simulation.duration_s = " + shortest_number_text(m.duration_s));
   }
   m.rest_speed_mps = sim.rest_speed_mps();
   require_non_negative("simulation.rest_speed_mps", m.rest_speed_mps);
   const double intervals = m.control_duration_s / m.control_spacing_s;
   if (std::abs(intervals - std::round(intervals)) > 1e-9) {
-    fail("simulation.control_spacing_s", text(m.control_spacing_s),
-         "a whole fraction of simulation.control_duration_s = " + text(m.control_duration_s));
+    fail_field("simulation.control_spacing_s", shortest_number_text(m.control_spacing_s),
+               "a whole fraction of simulation.control_duration_s = " +
+                   shortest_number_text(m.control_duration_s));
   }
   return m;
 }

@@ -66,7 +66,7 @@ struct SandModel {
   double coupling_margin_m = 0;
   double escape_distance_m = 0;
   double dt_s = 0;  // the sand's step (also the coupled body's substep)
-  double gravity_mps2 = 9.81;
+  double gravity_mps2 = kUnset;  // body.gravity_mps2, set by the builder
 
   double block_length_m() const { return block.length_m; }
   double depth_m() const { return block.depth_m; }
