@@ -13,9 +13,11 @@
 # a later run with a larger count continues it. WORKERS (default 2) local workers per run.
 # CASES (default "paper-case1 paper-case2") picks the cases. A case whose run directory holds no
 # checkpoint continues from the one committed in docs/results/<case>/checkpoints/, so each
-# sitting adds generations to the committed run. SAND=rft runs the cases in the resistive-force
-# pit (--sand rft) into docs/results/rft/<case> (RUN_DIR default results/paper-rft). The PNG
-# figures need Debian's chromium (deploy/install-deps.sh installs it).
+# sitting adds generations to the committed run, if that run was made on this build's model (its
+# archive's first row re-simulates to its objectives; FRESH=1 begins it again instead). SAND=rft
+# runs the cases in the resistive-force pit (--sand rft) into docs/results/rft/<case> (RUN_DIR
+# default results/paper-rft). The PNG figures need Debian's chromium (deploy/install-deps.sh
+# installs it).
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/../.." && pwd)"
 build="${1:-$repo/build}"
@@ -42,7 +44,30 @@ for case in $cases; do
   dest="$repo/docs/results/${sand:+$sand/}$case"
   # A committed run is continued, not begun again: its newest checkpoint seeds a run directory
   # that holds none (a checkpoint holds the whole run: archive, history, failures, cache).
-  if [[ ! -d "$run/checkpoints" && -d "$dest/checkpoints" ]]; then
+  # Only a run made on this build's model is continued: the committed archive's first row must
+  # re-simulate to the objectives it states, or the generations added would mix two models.
+  # FRESH=1 begins such a case again at generation 0.
+  if [[ ! -d "$run/checkpoints" && -d "$dest/checkpoints" && -z "${FRESH:-}" ]]; then
+    check="$(mktemp -d)"
+    sed -n 2p "$dest/archive.csv" | awk -F, '{print $NF}' >"$check/genome"
+    "$build/bin/longjump-worker" simulate --config "$dest/config.textproto" \
+      --genome "$check/genome" --out "$check/row1" >/dev/null
+    if ! python3 - "$dest/archive.csv" "$check/row1/objectives.json" <<'PY'
+import csv, json, math, sys
+row = next(csv.DictReader(open(sys.argv[1])))
+got = json.load(open(sys.argv[2]))["objectives"]
+bad = [f"{k} {got[k]!r} (archive {row[k]})" for k in got
+       if not math.isclose(got[k], float(row[k]), rel_tol=1e-12, abs_tol=1e-12)]
+if bad:
+    sys.exit("reproduce: the committed archive's row 1 re-simulates to " + ", ".join(bad) +
+             " on this build: it was made on another model. Check out the commit that "
+             "docs/results/README.md names, or begin again with FRESH=1.")
+PY
+    then
+      rm -rf "$check"
+      exit 1
+    fi
+    rm -rf "$check"
     mkdir -p "$run/checkpoints"
     cp "$dest/checkpoints/"*.ckpt "$run/checkpoints/"
     echo "reproduce: $case continues from the committed checkpoint"

@@ -435,6 +435,76 @@ TEST(Dem, AGrainInFlightLeavesNoMark) {
   EXPECT_NEAR(in_bed.min_contact_x_m, 5.0, 1e-9);
 }
 
+// A disk of the default sand (8 mm, 2100 kg/m^3 on the 2 cm slab) resting on a floor that moves
+// along under it (a capsule at 0.2 m/s), with the default body contact (10^6 N/m, restitution
+// 0.2, friction 0.6) at the landing's sand step (t_c / 10). Rigid-body mechanics says friction
+// takes it to rolling without slip and then vanishes: the impulse J that stops the slip gives
+// m v = J and I omega = J r, and v + omega r = v_floor, so v = v_floor / 3 for a disk
+// (I = m r^2 / 2). The viscous regularisation of Coulomb's law was 2 sqrt(m k) steep, past what
+// this integrator keeps stable for disks under 10.5 mm (3 c dt / m < 1): the force then flipped
+// between +mu f_n and -mu f_n at every step and the disk crept, its contact slipping at cm/s.
+TEST(Dem, ADiskOnAMovingBodyRollsWithItWithoutSlipAndTheFrictionVanishes) {
+  constexpr double r = 0.008, density = 2100, slab = 0.02, floor_speed = 0.2, g = 9.81;
+  const double m = density * std::numbers::pi * r * r * slab;
+  ContactParams body_law;  // what sand_model_config builds from the body's numbers
+  body_law.k_n_N_per_m = 1e6;
+  body_law.restitution = 0.2;
+  body_law.unloading_stiffness_ratio = 1.0;
+  const double dt = body_law.contact_duration_s(m) / 10;
+  Particles particles;
+  particles.add(0.0, r - m * g / 1e6, r, m);  // on the floor's top (y = 0), at its static overlap
+  DemWorld world(params(0.4, 0.5), g, {}, particles);
+  world.set_capsule_law({1e6, body_law.damping_ratio(), 0.6});
+  constexpr double capsule_r = 0.05;
+  double floor_x = 0;
+  std::vector<double> friction_N;
+  for (int i = 0; i < 20000; ++i) {                       // 0.58 s
+    const double vx = i * dt < 0.05 ? 0.0 : floor_speed;  // settled first, then moving
+    const KinematicCapsule floor{floor_x - 1, -capsule_r, floor_x + 1, -capsule_r, capsule_r,
+                                 floor_x,     -capsule_r, vx,          0,          0};
+    world.set_capsules({&floor, 1});
+    world.reset_capsule_reactions();
+    world.step(dt);
+    floor_x += vx * dt;
+    friction_N.push_back(-world.capsule_reactions()[0].fx_N /
+                         static_cast<double>(world.capsule_evaluations()));
+  }
+  const Particles& p = world.particles();
+  EXPECT_NEAR(p.vx[0], floor_speed / 3, 1e-3 * floor_speed);
+  EXPECT_NEAR(p.vx[0] + p.omega[0] * r, floor_speed, 1e-4);  // the contact point does not slip
+  const double cap = 0.6 * m * g;
+  for (std::size_t k = friction_N.size() - 100; k < friction_N.size(); ++k)
+    ASSERT_LT(std::abs(friction_N[k]), 1e-3 * cap) << "step " << k << ": " << friction_N[k] << " N";
+}
+
+// A change of particles leaves the forces stale, and the next step evaluates them before it moves
+// anything. That evaluation must see the capsules where they are at the step's start: the landing
+// sets them for the step's end before calling step, so it refreshes them first, with the capsules
+// of the start. Velocity Verlet then kicks a disk with the mean of the two evaluations: here the
+// capsule at A pushes k delta and at B none, so v = k delta dt / (2 m). Evaluated against B alone
+// (the landing before 2026-12-25), the disk would not move.
+TEST(Dem, StaleForcesAreRefreshedAgainstTheCapsulesWhereTheyAreNow) {
+  constexpr double r = 0.01, capsule_r = 0.05, overlap = 1e-4, k = 1e6, dt = 1e-6;
+  Particles particles;
+  particles.add(0, 0, r, kMass);
+  DemWorld world(params(0.4, 0.5), 0.0, {}, particles);  // no gravity: the capsule alone acts
+  world.set_capsule_law({k, 0.0, 0.0});
+  const double x_a = -(r + capsule_r - overlap);
+  const KinematicCapsule at_a{x_a, -1, x_a, 1, capsule_r, x_a, 0, 0, 0, 0};
+  const KinematicCapsule at_b{-1, -1, -1, 1, capsule_r, -1, 0, 0, 0, 0};  // clear of the disk
+  world.set_capsules({&at_a, 1});
+  world.refresh_forces(dt);
+  world.set_capsules({&at_b, 1});
+  world.step(dt);
+  EXPECT_NEAR(world.particles().vx[0], k * overlap * dt / (2 * kMass),
+              1e-9 * k * overlap * dt / kMass);
+  // Current forces are left alone: no evaluation is added, whatever the capsules are now.
+  world.set_capsules({&at_a, 1});
+  world.reset_capsule_reactions();
+  world.refresh_forces(dt);
+  EXPECT_EQ(world.capsule_evaluations(), 0U);
+}
+
 TEST(Dem, RunsAreBitIdentical) {
   const auto run = [] {
     Particles particles;

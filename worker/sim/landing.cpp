@@ -61,6 +61,12 @@ Outcome simulate_landing(const BodyModel& body, const SandModel& sand, const Con
     std::fill(external.begin(), external.end(), 0.0);
     if (pit) {
       dem::DemWorld& world = pit->world();
+      // The disks start the step where the body is at its start: forces left stale by the pit's
+      // laying or the window's move are evaluated against the capsules there (tau 0), not those
+      // of the first sand step's end, and that evaluation is not one of the step's n_sub.
+      place(q_start, v_start);
+      world.set_capsules(capsules);
+      world.refresh_forces(dt_sand);
       world.reset_capsule_reactions();
       for (std::size_t k = 0; k < n_sub; ++k) {
         const double tau = static_cast<double>(k + 1) * dt_sand;

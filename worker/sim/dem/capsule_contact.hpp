@@ -8,7 +8,8 @@
 //
 // The law: normal, a spring-dashpot on the capsule-disk overlap (damping ratio on the disk's mass:
 // the body is far heavier), never pulling; tangential, Coulomb friction regularised to a viscous
-// force below the slip speed at which it reaches the cap.
+// force below the slip speed at which it reaches the cap, its slope limited to what the DEM's
+// integrator keeps stable (DemWorld::capsule_forces).
 //
 // Must never: allocate or do I/O (it runs for every disk near the body at every step).
 #pragma once

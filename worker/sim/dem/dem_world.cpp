@@ -183,7 +183,7 @@ void DemWorld::reset_capsule_reactions() {
 
 // Every disk touching a capsule (docs/model.md "Body contact"; the law in capsule_contact.hpp),
 // visited through the grid of this evaluation in its fixed order, so the sums are reproducible.
-void DemWorld::capsule_forces() {
+void DemWorld::capsule_forces(double dt_s) {
   if (capsules_.empty()) return;
   ++capsule_evaluations_;
   for (std::size_t k = 0; k < capsules_.size(); ++k) {
@@ -218,10 +218,17 @@ void DemWorld::capsule_forces() {
           const double critical = 2.0 * std::sqrt(p_.mass[i] * capsule_law_.stiffness_N_per_m);
           const double f_n = std::max(0.0, capsule_law_.stiffness_N_per_m * c.overlap_m +
                                                capsule_law_.damping_ratio * critical * approach);
+          // Coulomb's friction, regularised to a viscous force below the slip at which it
+          // reaches the cap. Its slope is the normal's critical damping, 2 sqrt(m k), where this
+          // integrator allows, and m / (4 dt) where not: a step's friction changes the slip by
+          // 3 f_t dt / m (the disk's translation and its spin), so past m / (3 dt) the slip
+          // overshoots, and the force flipped between +mu f_n and -mu f_n at every step rather
+          // than hold the disk (disks under 10.5 mm at the defaults; tests/unit/test_dem.cpp).
+          const double slope = std::min(critical, p_.mass[i] / (4 * dt_s));
           const double tx = -ny, ty = nx;
           const double slip = rel_x * tx + rel_y * ty;
           const double f_t = -std::copysign(
-              std::min(capsule_law_.friction * f_n, critical * std::abs(slip)), slip);
+              std::min(capsule_law_.friction * f_n, slope * std::abs(slip)), slip);
           const double fx = f_n * nx + f_t * tx, fy = f_n * ny + f_t * ty;
           p_.fx[i] += fx;
           p_.fy[i] += fy;
@@ -531,7 +538,7 @@ void DemWorld::compute_forces(double dt, bool advance_history) {
     ++active_;
   }
   contact_evaluations_ += active_;
-  capsule_forces();
+  capsule_forces(dt);
   if (profiling_) {
     const auto done = Clock::now();
     timings_.contact_search_s += std::chrono::duration<double>(searched - started).count();
@@ -539,15 +546,18 @@ void DemWorld::compute_forces(double dt, bool advance_history) {
   }
 }
 
+void DemWorld::refresh_forces(double dt_s) {
+  if (forces_valid_) return;
+  compute_forces(dt_s, false);
+  forces_valid_ = true;
+}
+
 void DemWorld::step(double dt) {
   using Clock = std::chrono::steady_clock;
   const auto started = profiling_ ? Clock::now() : Clock::time_point{};
   const double before = timings_.contact_search_s + timings_.contact_forces_s;
   const std::size_t n = p_.size();
-  if (!forces_valid_) {
-    compute_forces(dt, false);
-    forces_valid_ = true;
-  }
+  refresh_forces(dt);
   old_fx_.assign(p_.fx.begin(), p_.fx.end());
   old_fy_.assign(p_.fy.begin(), p_.fy.end());
   old_torque_.assign(p_.torque.begin(), p_.torque.end());

@@ -74,6 +74,10 @@ class DemWorld {
 
   /// Advances by dt_s.
   void step(double dt_s);
+  /// Evaluates the forces at the current positions, with the capsules as set now, if a change of
+  /// particles or walls left them stale; the next step would otherwise evaluate them with the
+  /// capsules it is given, which are those of its end. Does nothing when they are current.
+  void refresh_forces(double dt_s);
 
   /// The kinematic capsules (the body's segments, or a rig's platens) at the instant of the next
   /// step's force evaluations. The world never moves them; its force pass applies `law` to every
@@ -168,7 +172,7 @@ class DemWorld {
   /// the contacts' tangential and rolling springs over dt_s and the latching spring's peaks;
   /// otherwise they are read, not moved (a re-evaluation before a step, after a change).
   void compute_forces(double dt_s, bool advance_history);
-  void capsule_forces();
+  void capsule_forces(double dt_s);
 
   ContactParams params_;
   LawConstants law_;  // from params_
