@@ -2,6 +2,7 @@
 // momentum and energy, constraint drift with and without Baumgarte, RK4's order, reaction forces.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -139,7 +140,7 @@ TEST(Body, LimitDampingIsCriticalForTheJointsInertia) {
   for (const Joint& joint : undamped.joints) EXPECT_EQ(joint.limit_damping_Nms_per_rad, 0.0);
 }
 
-TEST(Body, TakeoffPutsTheToeTipAtTheOriginWithJointsTogether) {
+TEST(Body, TakeoffPutsTheAnchorPointAtTheOriginWithJointsTogether) {
   const BodyModel m = build_body_model(paper_config());
   const BodyState s = takeoff_state(m);
   const Vec2 tip =
@@ -151,6 +152,41 @@ TEST(Body, TakeoffPutsTheToeTipAtTheOriginWithJointsTogether) {
   for (std::size_t j = 0; j < m.joints.size(); ++j) {
     const double angle = s.q[3 * m.joints[j].child + 2] - s.q[3 * m.joints[j].parent + 2];
     EXPECT_NEAR(angle, m.joints[j].takeoff_rad, 1e-15) << m.joints[j].name;
+  }
+}
+
+// The rules: a jump counts from the foul line (x = 0), and the take-off foot must not touch the
+// ground beyond it; the board is the level y = 0. At take-off every segment's capsule (its axis
+// and radius, as the sand sees it) lies on or above the board, the take-off foot (the toe and the
+// foot it is jointed to) lies behind the line, and the toe, the last part to leave the board,
+// touches both to within 0.1 mm. Until 2026-12-25 the preset put the toe capsule's axis tip at
+// the origin, so that the toe stood 2 cm past the line and 2 cm into the board. A micrometre is
+// allowed for the preset's rounding of its anchor point.
+TEST(Body, AtTakeoffTheToeTouchesTheBoardAndTheLineAndNothingCrossesThem) {
+  const BodyModel m = build_body_model(paper_config());
+  const BodyState s = takeoff_state(m);
+  std::vector<int> foot = {m.anchor_segment};
+  for (const Joint& j : m.joints) {
+    if (j.child == m.anchor_segment) foot.push_back(j.parent);
+  }
+  ASSERT_EQ(foot.size(), 2U);
+  for (std::size_t i = 0; i < m.segments.size(); ++i) {
+    const Segment& seg = m.segments[i];
+    const double angle = seg.rest_direction_rad + s.q[3 * i + 2];
+    double front = -std::numeric_limits<double>::infinity();
+    double bottom = std::numeric_limits<double>::infinity();
+    for (const double along : {-seg.com_from_proximal_m, seg.length_m - seg.com_from_proximal_m}) {
+      front = std::max(front, s.q[3 * i] + along * std::cos(angle) + seg.capsule_radius_m);
+      bottom = std::min(bottom, s.q[3 * i + 1] + along * std::sin(angle) - seg.capsule_radius_m);
+    }
+    EXPECT_GE(bottom, -1e-6) << seg.name;
+    if (std::find(foot.begin(), foot.end(), static_cast<int>(i)) != foot.end()) {
+      EXPECT_LE(front, 1e-6) << seg.name;
+    }
+    if (static_cast<int>(i) == m.anchor_segment) {
+      EXPECT_GT(front, -1e-4) << seg.name;
+      EXPECT_LT(bottom, 1e-4) << seg.name;
+    }
   }
 }
 
