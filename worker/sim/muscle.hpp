@@ -91,8 +91,9 @@ double exponential_passive_joint_torque(double theta_rad, double theta_dot_rad_p
                                         const ExponentialLimits& limits, double damping_Nms_per_rad,
                                         double damping_per_sqrt_stiffness);
 
-/// First-order activation dynamics (Thelen / SCONE form): da/dt = (u - a) / tau with
-/// tau = tau_act when u > a, else tau_deact.
+/// First-order activation dynamics: da/dt = (u - a) / tau with tau = tau_act when u > a, else
+/// tau_deact. Thelen 2003 also scales tau with a (tau_act (0.5 + 1.5 a)); this does not. The
+/// presets turn it off (body.muscle_model.activation_dynamics): the paper drives a(t) directly.
 double activation_rate(double excitation, double activation, double tau_act_s, double tau_deact_s);
 
 }  // namespace longjump::sim
