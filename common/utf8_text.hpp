@@ -60,4 +60,45 @@ inline std::string utf8_prefix(std::string_view text, std::size_t max_bytes) {
   return out;
 }
 
+/// The bytes of the control character at text[i]: 1 for C0 (U+0000-U+001F) or DEL, 2 for C1
+/// (U+0080-U+009F, as UTF-8), 0 for anything else.
+inline std::size_t control_character_bytes(std::string_view text, std::size_t i) {
+  const auto b = static_cast<unsigned char>(text[i]);
+  if (b < 0x20 || b == 0x7f) return 1;
+  if (b != 0xc2 || i + 1 >= text.size()) return 0;
+  const auto c = static_cast<unsigned char>(text[i + 1]);
+  return c >= 0x80 && c <= 0x9f ? 2 : 0;
+}
+
+/// The first byte of `text` that starts a control character, or npos if none.
+inline std::size_t first_control_character(std::string_view text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (control_character_bytes(text, i) != 0) return i;
+  }
+  return std::string_view::npos;
+}
+
+/// `text` fit for one line of a log or a terminal: each control character becomes a visible
+/// escape (\x0a, \x7f, \u009b), so that text a peer chose (a worker's id or error) cannot end a
+/// log line and forge the next one, nor send a terminal an escape sequence. Everything else is
+/// copied as it is.
+inline std::string printable_text(std::string_view text) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const std::size_t n = control_character_bytes(text, i);
+    if (n == 0) {
+      out += text[i];
+      continue;
+    }
+    const auto code = static_cast<unsigned char>(text[i + n - 1]);
+    out += n == 1 ? "\\x" : "\\u00";
+    out += kHex[code >> 4];
+    out += kHex[code & 0xf];
+    i += n - 1;
+  }
+  return out;
+}
+
 }  // namespace longjump

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/genome.hpp"
+#include "common/utf8_text.hpp"
 #include "common/wire_limits.hpp"
 
 namespace longjump {
@@ -121,6 +122,13 @@ void MessageHandler::handle_hello(const PeerId& peer, const v1::Hello& hello, St
   } else if (hello.worker_id().size() > kMaxWorkerIdBytes) {
     why = "Hello.worker_id of " + std::to_string(hello.worker_id().size()) +
           " bytes is not allowed (allowed: at most " + std::to_string(kMaxWorkerIdBytes) + ")";
+  } else if (const std::size_t at = first_control_character(hello.worker_id());
+             at != std::string::npos) {
+    // The id names the worker in every log line, service.json and failures.csv: a newline in
+    // it would let the worker write log lines of its own.
+    why = "Hello.worker_id \"" + printable_text(hello.worker_id()) +
+          "\" is not allowed: a control character at byte " + std::to_string(at) +
+          " (allowed: printable text)";
   }
   if (!why.empty()) {
     reject(peer, why, v1::PROTOCOL_VERSION_UNSPECIFIED, out);
@@ -237,7 +245,7 @@ std::string MessageHandler::unusable(const v1::Result& result) const {
            std::to_string(kMaxErrorTextBytes) + ")";
   }
   if (result.status() == v1::UNAVAILABLE)
-    return "the worker cannot evaluate it: " + result.error().substr(0, 500);
+    return "the worker cannot evaluate it: " + printable_text(utf8_prefix(result.error(), 500));
   if (result.status() != v1::OK && result.status() != v1::FAILED)
     return "status " + std::to_string(result.status());
   if (result.status() != v1::OK) return {};

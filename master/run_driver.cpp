@@ -21,6 +21,7 @@
 #include "common/problem_info.hpp"
 #include "common/rng.hpp"
 #include "common/status_line.hpp"
+#include "common/utf8_text.hpp"
 #include "master/checkpoint_store.hpp"
 #include "master/endpoint_file.hpp"
 #include "master/failure_tally.hpp"
@@ -513,7 +514,7 @@ class Run {
       spdlog::warn(
           "evaluation FAILED: generation {} task {} (id {:#x}) attempt {} on worker {}: {}{}",
           f.generation(), f.task(), e.evaluated_by().task_id(), f.attempt(),
-          f.worker().empty() ? "?" : f.worker(), f.reason(),
+          f.worker().empty() ? "?" : f.worker(), printable_text(f.reason()),
           verdict.last_shown ? " (more of this kind are counted once per generation)" : "");
     }
     state_.failures.push_back(std::move(f));
@@ -522,7 +523,7 @@ class Run {
   void log_unshown_failures() {
     for (const auto& c : tally_.take_unshown()) {
       spdlog::warn("generation {}: {} more failure{}: {}", state_.completed + 1, c.count,
-                   c.count == 1 ? "" : "s", c.reason_class);
+                   c.count == 1 ? "" : "s", printable_text(c.reason_class));
     }
   }
 
@@ -534,7 +535,7 @@ class Run {
     std::string lines =
         fmt::format("failures: {} evaluations FAILED, by reason:\n", tally_.total());
     for (const auto& c : tally_.totals())
-      lines += fmt::format("  {}  {}\n", c.count, c.reason_class);
+      lines += fmt::format("  {}  {}\n", c.count, printable_text(c.reason_class));
     say(lines);
   }
 

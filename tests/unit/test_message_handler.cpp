@@ -231,6 +231,39 @@ TEST_F(Handler, AHelloClaimingTooManySlotsOrALongIdIsRefused) {
   EXPECT_EQ(handler_.scheduler().worker_count(), 2u);
 }
 
+// Text a worker chooses reaches the master's log. Its id names it in every line, so an id with a
+// control character is refused at the door (a newline would let it write lines of its own); the
+// text of a Result it cannot evaluate is logged with its control characters escaped, one line.
+TEST_F(Handler, APeerCannotWriteLinesOfItsOwnIntoTheLog) {
+  LogLines log;
+  v1::Envelope forged = hello(1);
+  forged.mutable_hello()->set_worker_id("w\n2026-12-25T00:00:00.000 info [master] run complete");
+  const auto refused = send("forger", frame(forged));
+  ASSERT_EQ(refused.size(), 1u);
+  ASSERT_TRUE(refused[0].envelope.has_reject());
+  EXPECT_NE(refused[0].envelope.reject().reason().find("a control character at byte 1"),
+            std::string::npos)
+      << refused[0].envelope.reject().reason();
+  EXPECT_EQ(handler_.scheduler().worker_count(), 0u);
+
+  send("w", frame(hello(1)));
+  std::vector<Outgoing> out;
+  handler_.housekeeping(t0, out);
+  ASSERT_FALSE(out.empty());
+  const std::size_t lines_before = log.count();
+  v1::Envelope r;
+  r.mutable_result()->set_task_id(out[0].envelope.task().task_id());
+  r.mutable_result()->set_attempt(out[0].envelope.task().attempt());
+  r.mutable_result()->set_status(v1::UNAVAILABLE);
+  r.mutable_result()->set_error("no\r\n2026-12-25T00:00:00.000 info [master] run complete\x1b[2J");
+  send("w", frame(r));
+  EXPECT_EQ(handler_.scheduler().counters().rejected_results, 1u);
+  EXPECT_EQ(log.count(), lines_before + 1) << log.text();
+  EXPECT_NE(log.text().find("no\\x0d\\x0a2026-12-25T00:00:00.000 info"), std::string::npos)
+      << log.text();
+  EXPECT_EQ(log.text().find('\x1b'), std::string::npos) << log.text();
+}
+
 // An error text longer than any worker of this build sends (it cuts at kMaxErrorTextBytes) is
 // not kept: the result is dropped as unusable and its task goes to another worker, whether it
 // says FAILED or OK. One at the limit is a result.

@@ -59,5 +59,31 @@ TEST(Utf8Prefix, AResultWithALongNonAsciiErrorParsesBack) {
       << "the byte cut should land inside a character here, or the test shows nothing";
 }
 
+// Text a peer chose goes into the master's log lines: a newline in it would end the line and
+// let the peer write the next one (log forging), an escape would drive the terminal. Each control
+// character (Unicode's C0, DEL and C1 sets) becomes a visible escape; printable text, UTF-8
+// included, is kept as it is.
+TEST(PrintableText, ControlCharactersBecomeVisibleEscapesAndTheRestIsKept) {
+  EXPECT_EQ(printable_text("worker-a:17:ff"), "worker-a:17:ff");
+  EXPECT_EQ(printable_text("30\xC2\xB0 \xCE\x91"), "30\xC2\xB0 \xCE\x91");  // 30° Α
+  EXPECT_EQ(printable_text("a\nb"), "a\\x0ab");
+  EXPECT_EQ(printable_text("x\r\n2026-12-25 info [master] run complete"),
+            "x\\x0d\\x0a2026-12-25 info [master] run complete");
+  EXPECT_EQ(printable_text("\x1b[31mred"), "\\x1b[31mred");
+  EXPECT_EQ(printable_text(std::string("\0\x7f", 2)), "\\x00\\x7f");
+  EXPECT_EQ(printable_text("\xC2\x9B"
+                           "31m"),
+            "\\u009b31m");                            // C1's CSI
+  EXPECT_EQ(printable_text("\xC2\xA0"), "\xC2\xA0");  // U+00A0 is not a control
+  EXPECT_EQ(printable_text("end\xC2"), "end\xC2");    // a lone lead byte at the end is not C1
+}
+
+TEST(PrintableText, TheFirstControlCharacterIsFound) {
+  EXPECT_EQ(first_control_character("vm:17:ab"), std::string_view::npos);
+  EXPECT_EQ(first_control_character("vm\t17"), 2u);
+  EXPECT_EQ(first_control_character("ab\xC2\x85"), 2u);  // NEL
+  EXPECT_EQ(first_control_character("\xC2\xB0"), std::string_view::npos);
+}
+
 }  // namespace
 }  // namespace longjump
