@@ -13,6 +13,7 @@
 #include "worker/sim/dem/dem_world.hpp"
 #include "worker/sim/dem/settled_bed.hpp"
 #include "worker/sim/sand_model.hpp"
+#include "worker/sim/sand_pit.hpp"
 
 namespace longjump::sim::dem {
 namespace {
@@ -292,6 +293,25 @@ TEST(SandBed, TheResistiveForcePitHasNoBedAndItsLawIsChecked) {
     }
   }
   EXPECT_EQ(parse_sand_mode("rft"), v1::RFT);
+}
+
+// Touching the ground outside the landing area nearer the board than the nearest break is a
+// failure (World Athletics TR 30.1). A body part touches the runway when its surface does: a heel
+// capsule (radius 3 cm) whose axis end is 1 cm above the board behind the pit's start has touched
+// it, one 4 cm above has not; before the sand is laid, anywhere. (Until 2026-12-25 the landing
+// judged the axis, so the first heel was not short.)
+TEST(SandPit, ABodyTouchesTheRunwayWhereItsSurfaceComesBelowTheBoard) {
+  const SandModel m = build_sand_model(make_effective(load_preset("paper-case1")), false);
+  const auto heel = [&](double x_m, double axis_y_m) {
+    return KinematicCapsule{x_m - 0.1, axis_y_m + 0.05, x_m, axis_y_m, 0.03, x_m, axis_y_m};
+  };
+  const double behind = m.pit_start_m - 0.2, over = m.pit_start_m + 0.5;
+  const KinematicCapsule grazing = heel(behind, 0.01), clear = heel(behind, 0.04);
+  EXPECT_TRUE(SandPit::touches_the_runway(m, {&grazing, 1}, true));
+  EXPECT_FALSE(SandPit::touches_the_runway(m, {&clear, 1}, true));
+  const KinematicCapsule in_the_pit = heel(over, -0.05);
+  EXPECT_FALSE(SandPit::touches_the_runway(m, {&in_the_pit, 1}, true));
+  EXPECT_TRUE(SandPit::touches_the_runway(m, {&in_the_pit, 1}, false));
 }
 
 }  // namespace

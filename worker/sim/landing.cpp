@@ -117,13 +117,8 @@ Outcome simulate_landing(const BodyModel& body, const SandModel& sand, const Con
     // Into the runway, short of the pit: the jump is void, not a landing. Before the pit is laid
     // the body can be below the board's level only there; once it is, a part that comes down
     // behind the pit's start, after the landing began in front of it, touches the runway too (a
-    // foul by the rules), not sand.
-    bool short_landing = false;
-    for (const dem::KinematicCapsule& c : capsules) {
-      for (const auto& [x, y] : {std::pair{c.ax, c.ay}, std::pair{c.bx, c.by}})
-        short_landing = short_landing || (y < 0 && (!pit || x < sand.pit_start_m));
-    }
-    if (short_landing && state.t_s > 0.1) {
+    // foul by the rules), not sand. The take-off toe leaves the board in the first 0.1 s.
+    if (state.t_s > 0.1 && SandPit::touches_the_runway(sand, capsules, pit.has_value())) {
       out.error = "the body came down short of the pit (sand.pit_start_m = " +
                   std::to_string(sand.pit_start_m) + " m)";
       break;

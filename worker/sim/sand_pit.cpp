@@ -136,6 +136,16 @@ std::optional<double> SandPit::lay_rear_x(const SandModel& model,
   return std::min(low_x - 0.25 * model.block_length_m(), body_rear - model.window_rear_margin_m);
 }
 
+bool SandPit::touches_the_runway(const SandModel& model,
+                                 std::span<const dem::KinematicCapsule> body, bool laid) {
+  for (const dem::KinematicCapsule& c : body) {
+    for (const auto& [x, y] : {std::pair{c.ax, c.ay}, std::pair{c.bx, c.by}}) {
+      if (y - c.radius_m < 0 && (!laid || x < model.pit_start_m)) return true;
+    }
+  }
+  return false;
+}
+
 std::size_t SandPit::follow(std::span<const dem::KinematicCapsule> body, double t_s) {
   double front = -std::numeric_limits<double>::infinity();
   double rear = std::numeric_limits<double>::infinity();

@@ -48,6 +48,13 @@ class SandPit {
   static std::optional<double> lay_rear_x(const SandModel& model,
                                           std::span<const dem::KinematicCapsule> body);
 
+  /// Whether a body made of these capsules touches the runway, short of the pit: a capsule's
+  /// surface below the board's level (y = 0) at an end behind pit_start_m, or anywhere while the
+  /// sand is not laid yet (`laid` false: the body is then nowhere near the pit's surface). The
+  /// surface, not the axis: a heel whose round end grazes the runway has touched it.
+  static bool touches_the_runway(const SandModel& model,
+                                 std::span<const dem::KinematicCapsule> body, bool laid);
+
   /// FLOATING: moves rear columns to the front while the front is less than the lead ahead of
   /// the body's front and the rear column lies wholly more than the rear margin behind the body's
   /// rearmost point. Returns how many columns moved.
