@@ -204,7 +204,7 @@ void fill_longjump_defaults(RunConfig& c) {
   if (!sand->has_body_width_m()) sand->set_body_width_m(0.3);
   if (!sand->has_coupling_margin_m()) sand->set_coupling_margin_m(0.05);
   if (!sand->has_escape_distance_m()) sand->set_escape_distance_m(30.0);
-  if (!sand->has_plane_strain_correction()) sand->set_plane_strain_correction(false);
+  if (!sand->has_plane_strain_correction()) sand->set_plane_strain_correction(true);
 }
 
 // A config travels in one ConfigReply and its genomes in Tasks: both must fit the wire's limits

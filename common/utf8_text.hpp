@@ -79,8 +79,9 @@ inline std::size_t first_control_character(std::string_view text) {
 }
 
 /// `text` fit for one line of a log or a terminal: each control character becomes a visible
-/// escape (\x0a, \x7f, \u009b), so that text a peer chose (a worker's id or error) cannot end a
-/// log line and forge the next one, nor send a terminal an escape sequence. Everything else is
+/// escape (\x0a, \x7f, \u009b) and a backslash is doubled, so that text a peer chose (a worker's
+/// id or error) cannot end a log line and forge the next one, nor send a terminal an escape
+/// sequence, and an escape cannot be told from the same characters typed. Everything else is
 /// copied as it is.
 inline std::string printable_text(std::string_view text) {
   static constexpr char kHex[] = "0123456789abcdef";
@@ -88,6 +89,10 @@ inline std::string printable_text(std::string_view text) {
   out.reserve(text.size());
   for (std::size_t i = 0; i < text.size(); ++i) {
     const std::size_t n = control_character_bytes(text, i);
+    if (text[i] == '\\') {
+      out += "\\\\";
+      continue;
+    }
     if (n == 0) {
       out += text[i];
       continue;

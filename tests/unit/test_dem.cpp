@@ -437,12 +437,14 @@ TEST(Dem, AGrainInFlightLeavesNoMark) {
 
 // A disk of the default sand (8 mm, 2100 kg/m^3 on the 2 cm slab) resting on a floor that moves
 // along under it (a capsule at 0.2 m/s), with the default body contact (10^6 N/m, restitution
-// 0.2, friction 0.6) at the landing's sand step (t_c / 10). Rigid-body mechanics says friction
-// takes it to rolling without slip and then vanishes: the impulse J that stops the slip gives
-// m v = J and I omega = J r, and v + omega r = v_floor, so v = v_floor / 3 for a disk
-// (I = m r^2 / 2). The viscous regularisation of Coulomb's law was 2 sqrt(m k) steep, past what
-// this integrator keeps stable for disks under 10.5 mm (3 c dt / m < 1): the force then flipped
-// between +mu f_n and -mu f_n at every step and the disk crept, its contact slipping at cm/s.
+// 0.2, friction 0.6) at a step of t_c / 10 of that contact (3.2e-5 s; the landing's is 2e-5 s).
+// Rigid-body mechanics says friction takes it to rolling without slip and then vanishes: the
+// impulse J that stops the slip gives m v = J and I omega = J r, and v + omega r = v_floor, so v =
+// v_floor / 3 for a disk (I = m r^2 / 2). The viscous regularisation of Coulomb's law was 2 sqrt(m
+// k) steep, past what this integrator keeps stable (3 c dt / m < 1; here 2.1, and 0.75 with the
+// slope m / (4 dt); at the landing's step, every disk under 10.5 mm was past it): the force then
+// flipped between +mu f_n and -mu f_n at every step and the disk crept, its contact slipping at
+// cm/s.
 TEST(Dem, ADiskOnAMovingBodyRollsWithItWithoutSlipAndTheFrictionVanishes) {
   constexpr double r = 0.008, density = 2100, slab = 0.02, floor_speed = 0.2, g = 9.81;
   const double m = density * std::numbers::pi * r * r * slab;
@@ -458,7 +460,7 @@ TEST(Dem, ADiskOnAMovingBodyRollsWithItWithoutSlipAndTheFrictionVanishes) {
   constexpr double capsule_r = 0.05;
   double floor_x = 0;
   std::vector<double> friction_N;
-  for (int i = 0; i < 20000; ++i) {                       // 0.58 s
+  for (int i = 0; i < 20000; ++i) {                       // 0.65 s
     const double vx = i * dt < 0.05 ? 0.0 : floor_speed;  // settled first, then moving
     const KinematicCapsule floor{floor_x - 1, -capsule_r, floor_x + 1, -capsule_r, capsule_r,
                                  floor_x,     -capsule_r, vx,          0,          0};

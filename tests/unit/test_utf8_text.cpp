@@ -76,6 +76,7 @@ TEST(PrintableText, ControlCharactersBecomeVisibleEscapesAndTheRestIsKept) {
             "\\u009b31m");                            // C1's CSI
   EXPECT_EQ(printable_text("\xC2\xA0"), "\xC2\xA0");  // U+00A0 is not a control
   EXPECT_EQ(printable_text("end\xC2"), "end\xC2");    // a lone lead byte at the end is not C1
+  EXPECT_EQ(printable_text("C:\\x0a"), "C:\\\\x0a");  // typed, not an escaped newline
 }
 
 TEST(PrintableText, TheFirstControlCharacterIsFound) {

@@ -62,9 +62,9 @@ Outcome simulate_landing(const BodyModel& body, const SandModel& sand, const Con
     if (pit) {
       dem::DemWorld& world = pit->world();
       // The disks start the step where the body is at its start: forces left stale by the pit's
-      // laying or the window's move are evaluated against the capsules there (tau 0), not those
-      // of the first sand step's end, and that evaluation is not one of the step's n_sub.
-      place(q_start, v_start);
+      // laying or the window's move are evaluated against the capsules there (tau 0, where
+      // `capsules` holds them now: placed after the last body step, or as the pit was laid), not
+      // those of the first sand step's end, and that evaluation is not one of the step's n_sub.
       world.set_capsules(capsules);
       world.refresh_forces(dt_sand);
       world.reset_capsule_reactions();

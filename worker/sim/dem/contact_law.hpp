@@ -22,8 +22,8 @@
 // free pair's restitution to 0 (Dem.LatchingContactWithItsDashpotNeverPulls).
 // Rolling: the elastic-plastic spring-dashpot of Ai, Chen, Rotter & Ooi 2011 (Powder Technol.
 // 206, 269), on the pair's relative rotation, capped at mu_r r* f_n, with the rolling radius
-// r* = r_i r_j / (r_i + r_j); its stiffness is Iwashita & Oda's (1998), k_r = k_t r*^2, where Ai
-// et al. take 2.25 k_n mu_r^2 r*^2 (3.5 % less at the defaults). It is objective (a pair turning rigidly together
+// r* = r_i r_j / (r_i + r_j); its stiffness is Iwashita & Oda's (1998), k_r = k_t r*^2, where
+// Ai et al. take 2.25 k_n mu_r^2 r*^2 (3.5 % less at the defaults). It is objective (a pair turning rigidly together
 // feels nothing). An earlier law here acted on each disk's own spin: it resisted the mean
 // rotation a sheared bed must have, and made the bed 4-10 times too strong in bearing (measured:
 // tests/sand/test_granular_laws.cpp, bench/RESULTS.md).

@@ -102,8 +102,9 @@ LawForce<V> contact_law(const LawConstants& p, V nx, V ny, V overlap, V rel_x, V
   out.torque_other = r_other * f_t;
   if (p.rolling_friction > 0) {
     // Rolling resistance (Ai, Chen, Rotter & Ooi 2011, Powder Technol. 206, 269: the elastic-
-    // plastic spring-dashpot, their "type C"): a spring on the pair's relative rotation theta,
-    // k_r = k_t r*^2, holding at most mu_r r* f_n, with a dashpot in its elastic range. The
+    // plastic spring-dashpot, their "type C"): a spring on the pair's relative rotation theta, of
+    // Iwashita & Oda's (1998) stiffness k_r = k_t r*^2 (Ai et al.'s is 3.5 % less at the
+    // defaults), holding at most mu_r r* f_n, with a dashpot in its elastic range. The
     // relative rotation makes it objective: a pair turning rigidly together feels nothing. The
     // dashpot is kRollingDampingRatio of critical for the pair's rolling inertia, taken as
     // 2 m* r*^2 (exact for two equal disks): sqrt(I k_r) = r*^2 sqrt(2 m* k_t).

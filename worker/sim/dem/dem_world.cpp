@@ -224,11 +224,11 @@ void DemWorld::capsule_forces(double dt_s) {
           // 3 f_t dt / m (the disk's translation and its spin), so past m / (3 dt) the slip
           // overshoots, and the force flipped between +mu f_n and -mu f_n at every step rather
           // than hold the disk (disks under 10.5 mm at the defaults; tests/unit/test_dem.cpp).
-          const double slope = std::min(critical, p_.mass[i] / (4 * dt_s));
+          const double slope_N_s_per_m = std::min(critical, p_.mass[i] / (4 * dt_s));
           const double tx = -ny, ty = nx;
           const double slip = rel_x * tx + rel_y * ty;
           const double f_t = -std::copysign(
-              std::min(capsule_law_.friction * f_n, slope * std::abs(slip)), slip);
+              std::min(capsule_law_.friction * f_n, slope_N_s_per_m * std::abs(slip)), slip);
           const double fx = f_n * nx + f_t * tx, fy = f_n * ny + f_t * ty;
           p_.fx[i] += fx;
           p_.fy[i] += fy;

@@ -75,7 +75,7 @@ class DemWorld {
   /// Advances by dt_s.
   void step(double dt_s);
   /// Evaluates the forces at the current positions, with the capsules as set now, if a change of
-  /// particles or walls left them stale; the next step would otherwise evaluate them with the
+  /// particles (remove, append) left them stale; the next step would otherwise evaluate them with the
   /// capsules it is given, which are those of its end. Does nothing when they are current.
   void refresh_forces(double dt_s);
 
