@@ -485,6 +485,52 @@ TEST(Dem, ADiskOnAMovingBodyRollsWithItWithoutSlipAndTheFrictionVanishes) {
 // of the start. Velocity Verlet then kicks a disk with the mean of the two evaluations: here the
 // capsule at A pushes k delta and at B none, so v = k delta dt / (2 m). Evaluated against B alone
 // (the landing before 2026-12-25), the disk would not move.
+// Each body contact's friction keeps its slope under m / (4 dt), the limit for one contact; a disk
+// touching two segments at once has two of them. Rigid-body mechanics again gives the answer
+// once the friction has caught it: held between two segments moving together (a foot on it, the
+// floor under it), the disk moves with them without spinning; lying where two segments meet under
+// it (the foot and the toe at their joint, their round ends at the same point), it rolls without
+// slip at a third of their speed, as on one. Neither flips, at the landing's sand step.
+TEST(Dem, ADiskTouchingTwoMovingSegmentsIsCaughtByBoth) {
+  constexpr double r = 0.008, density = 2100, slab = 0.02, speed = 0.2, g = 9.81;
+  constexpr double capsule_r = 0.05, squeeze = 2e-5, dt = 2e-5;  // the landing's step
+  const double m = density * std::numbers::pi * r * r * slab;
+  ContactParams body_law;
+  body_law.k_n_N_per_m = 1e6;
+  body_law.restitution = 0.2;
+  body_law.unloading_stiffness_ratio = 1.0;
+  const auto run = [&](bool held) {
+    Particles particles;
+    particles.add(0.0, r, r, m);
+    DemWorld world(params(0.4, 0.5), g, {}, particles);
+    world.set_capsule_law({1e6, body_law.damping_ratio(), 0.6});
+    double x = 0, worst_slip = 0;
+    for (int i = 0; i < 30000; ++i) {  // 0.6 s: still 0.05 s, then moving
+      const double vx = i * dt < 0.05 ? 0.0 : speed, floor_y = -capsule_r + squeeze;
+      const double roof_y = 2 * r + capsule_r - squeeze;
+      const KinematicCapsule two[2] = {
+          held ? KinematicCapsule{x - 1, floor_y, x + 1, floor_y, capsule_r, x, floor_y, vx, 0, 0}
+               : KinematicCapsule{x - 1, floor_y, x, floor_y, capsule_r, x, floor_y, vx, 0, 0},
+          held ? KinematicCapsule{x - 1, roof_y, x + 1, roof_y, capsule_r, x, roof_y, vx, 0, 0}
+               : KinematicCapsule{x, floor_y, x + 1, floor_y, capsule_r, x, floor_y, vx, 0, 0}};
+      world.set_capsules({two, 2});
+      world.step(dt);
+      x += vx * dt;
+      const Particles& p = world.particles();
+      if (i > 25000)
+        worst_slip = std::max(worst_slip, std::abs(p.vx[0] + (held ? 0 : p.omega[0] * r) - speed));
+    }
+    return std::pair{world.particles(), worst_slip};
+  };
+  const auto [held, held_slip] = run(true);
+  EXPECT_NEAR(held.vx[0], speed, 1e-4);
+  EXPECT_NEAR(held.omega[0], 0.0, 1e-3);
+  EXPECT_LT(held_slip, 1e-4);
+  const auto [lying, lying_slip] = run(false);
+  EXPECT_NEAR(lying.vx[0], speed / 3, 1e-3 * speed);
+  EXPECT_LT(lying_slip, 1e-4);
+}
+
 TEST(Dem, StaleForcesAreRefreshedAgainstTheCapsulesWhereTheyAreNow) {
   constexpr double r = 0.01, capsule_r = 0.05, overlap = 1e-4, k = 1e6, dt = 1e-6;
   Particles particles;
