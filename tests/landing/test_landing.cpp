@@ -232,9 +232,9 @@ TEST(Landing, BracedLandingNeitherBouncesNorFallsBehindItsHeels) {
 // Not met, on twelve pits, by one pit: since 2026-12-25 the body ends 0.47-1.03 m past the first
 // contact, a mean of 0.82 m (standard error 0.05 m), in range; but the pit shifted by 0 is still
 // moving at 2 s (0.47 m on), and every one must rest. Before: 0.35-0.82 m, a mean of 0.56 m. What
-// moved it is the toe's take-off anchor (the body starting 2 cm further back and higher), not the
-// sand: this landing is that sensitive to its approach (bench/RESULTS.md, "What moved the braced
-// landing").
+// moved it is the toe's take-off anchor (with it this body meets the sand 9.7 cm nearer the
+// board), not the sand: this landing is that sensitive to its approach (bench/RESULTS.md, "What
+// moved the braced landing").
 // Its centre of mass gets 0.81-0.88 m past the first contact at 1.1-1.3 s (as far as in the
 // resistive-force pit, which meets the target), then sits down behind the feet or falls back
 // (bench/RESULTS.md, "Nor is the heap what stops the braced landing short"). The mean's
